@@ -94,7 +94,7 @@ void plot_comparison(const fs::path& base, const modal::ModeComparison& c, const
   std::vector<io::Series> s;
   s.push_back({"FE data (18 stations)", c.x, c.fe, false, true, 0});
   s.push_back({"FE least-squares fit (order 10)", c.grid, c.fit_values, true, false, 0});
-  s.push_back({"uniform beam theory", c.grid, c.beam_values, true, false, 1});
+  s.push_back({"uniform beam theory", c.grid, c.beam_values, true, false, 1, 3});
   const std::string sym = c.component == 'w' ? "chi" : c.component == 'v' ? "psi" : "Theta";
   const std::string title = c.label + " (" + variant + "), max difference " + fmt(c.max_difference_percent, 3) + " %";
   for (const char* ext : {".png", ".svg"})

@@ -200,11 +200,11 @@ void write_figures(const fs::path& dir, const io::SweepResult& r, const std::str
           y.push_back(p->modes[li].f_over_fub);
         }
       if (x.empty()) continue;
-      io::Series sym{"f" + label, x, y, false, true, color};
-      series.push_back(sym);
+      // Each mode its own colour, dash pattern and marker shape.
+      series.push_back({"f" + label, x, y, false, true, color, 1 + color, color, x.size() >= 2});
       if (x.size() >= 2) {
         auto [sx, sy] = io::CubicSpline(x, y).sample(101);
-        series.push_back({"", sx, sy, true, false, color});
+        series.push_back({"", sx, sy, true, false, color, 1 + color});
       }
       ++color;
     }
@@ -445,6 +445,7 @@ struct PlotArgs {
   std::string title;
 };
 
+// Each curve (configuration and mode) gets its own colour, dash pattern and marker shape.
 int run_sweep_plot(const PlotArgs& a) {
   if (a.curves.empty()) throw InputError("--curve", 0, "at least one --curve NAME=DIR/sweep.json");
   std::vector<io::Series> series;
@@ -471,10 +472,10 @@ int run_sweep_plot(const PlotArgs& a) {
         }
       if (x.empty()) continue;
       const std::string lab = a.modes.size() > 1 ? name + " f" + label : name;
-      series.push_back({lab, x, y, false, true, color});
+      series.push_back({lab, x, y, false, true, color, 1 + color, color, x.size() >= 2});
       if (x.size() >= 2) {
         auto [sx, sy] = io::CubicSpline(x, y).sample(101);
-        series.push_back({"", sx, sy, true, false, color});
+        series.push_back({"", sx, sy, true, false, color, 1 + color});
       }
       ++color;
     }

@@ -21,6 +21,10 @@ struct Rgb {
 const Rgb kCycle[] = {{0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167},
                       {230, 159, 0}, {86, 180, 233}, {120, 120, 120}, {240, 228, 66}};
 constexpr int kCycleSize = 8;
+// Marker shapes (Hershey glyphs, drawn with plstring so the plot and the legend use the same
+// glyph): open circle, square, triangle, diamond, cross, plus, filled square, filled triangle.
+const char* const kGlyphs[] = {"#(840)", "#(841)", "#(842)", "#(843)", "#(846)", "#(845)", "#(851)", "#(852)"};
+constexpr int kGlyphCount = 8;
 
 }  // namespace
 
@@ -65,23 +69,31 @@ void write_line_plot(const std::filesystem::path& path, const std::string& title
     std::vector<const char*> texts, symbols;
     int next = 0;
     for (const auto& s : series) {
-      const int c = 2 + ((s.color >= 0 ? s.color : next++) % kCycleSize);
+      const int index = s.color >= 0 ? s.color : next++;
+      const int c = 2 + (index % kCycleSize);
+      const int style = std::clamp(s.style, 1, 8);
+      const char* glyph = kGlyphs[(s.glyph >= 0 ? s.glyph : index) % kGlyphCount];
       const PLINT n = static_cast<PLINT>(std::min(s.x.size(), s.y.size()));
       pls->col0(c);
       if (s.line && n > 1) {
         pls->width(2.0);
+        pls->lsty(style);
         pls->line(n, s.x.data(), s.y.data());
+        pls->lsty(1);
       }
-      if (s.marker && n > 0) pls->poin(n, s.x.data(), s.y.data(), 17);
+      if (s.marker && n > 0) {
+        pls->width(1.0);
+        pls->string(n, s.x.data(), s.y.data(), glyph);
+      }
       if (s.label.empty()) continue;
-      opts.push_back((s.line ? PL_LEGEND_LINE : 0) | (s.marker ? PL_LEGEND_SYMBOL : 0));
+      opts.push_back((s.line || s.legend_line ? PL_LEGEND_LINE : 0) | (s.marker ? PL_LEGEND_SYMBOL : 0));
       line_colors.push_back(c);
-      line_styles.push_back(1);
+      line_styles.push_back(style);
       line_widths.push_back(2.0);
       symbol_colors.push_back(c);
       symbol_scales.push_back(1.0);
       symbol_numbers.push_back(3);
-      symbols.push_back("#(728)");
+      symbols.push_back(glyph);
       text_colors.push_back(1);
       texts.push_back(s.label.c_str());
     }
@@ -89,7 +101,7 @@ void write_line_plot(const std::filesystem::path& path, const std::string& title
       PLFLT lw = 0, lh = 0;
       pls->width(1.0);
       pls->legend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE,
-                  0.02, 0.02, 0.1, 0, 1, 1, 0, 0, static_cast<PLINT>(texts.size()), opts.data(), 1.0, 0.8, 2.0, 0.0,
+                  0.02, 0.02, 0.14, 0, 1, 1, 0, 0, static_cast<PLINT>(texts.size()), opts.data(), 1.0, 0.8, 2.0, 0.0,
                   text_colors.data(), texts.data(), nullptr, nullptr, nullptr, nullptr, line_colors.data(),
                   line_styles.data(), line_widths.data(), symbol_colors.data(), symbol_scales.data(),
                   symbol_numbers.data(), symbols.data());

@@ -29,7 +29,7 @@ for f in png svg; do
   cp "$out/spar-balsa/f_over_fub.$f" "$out/fig2.5.$f"
   cp "$out/spar-store/f_over_fub.$f" "$out/fig2.6.$f"
 done
-# Figure 2.4: 2-D and 3-D rib models together (PLplot wrapper has no dash styles: colours differ).
+# Figure 2.4: 2-D and 3-D rib models together (each curve its own colour, dash pattern and marker).
 "$bin" sweep-plot --curve "2-D=$out/spar-ribs-2d" --curve "3-D=$out/spar-ribs-3d" \
   --mode 1B --mode 2B --mode 1C --mode 1T --title "Fig. 2.4: spar with ribs, 2-D vs 3-D" --out "$out/fig2.4"
 # Figures 2.7-2.10: combined effects, one mode each.
