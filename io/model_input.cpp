@@ -23,14 +23,13 @@ std::string number_text(double v) {
 }
 
 fem::Material read_material(const toml::table& t, const std::string& file) {
-  static const char* ortho_keys[] = {"E_x", "E_y", "E_z", "nu_xy", "nu_xz", "nu_yz", "G_xy", "G_xz", "G_yz"};
   check_keys(t, file, "[material]",
              {"name", "E", "nu", "rho", "E_x", "E_y", "E_z", "nu_xy", "nu_xz", "nu_yz", "G_xy", "G_xz", "G_yz"});
   fem::Material m;
   m.name = require_string(t, file, "[[material]]", "name");
   m.rho = require_number(t, file, "[[material]]", "rho");
   bool ortho = false;
-  for (const char* k : ortho_keys) ortho = ortho || t.get(k);
+  for (const auto& k : fem::kOrthotropicKeys) ortho = ortho || t.get(k.key);
   // Beyond any engineering material: almost always a unit slip (E is in Pa, rho in kg/m^3).
   auto check_modulus = [&](const char* key, double v) {
     if (!(v > 0)) throw InputError(where(file, *t.get(key)), "material '" + m.name + "': " + key + " must be positive");
@@ -45,10 +44,9 @@ fem::Material read_material(const toml::table& t, const std::string& file) {
         throw InputError(where(file, *n), "material '" + m.name + "': " + k +
                                               " does not go with the orthotropic constants E_x ... G_yz");
     fem::Orthotropic o;
-    double* v[] = {&o.Ex, &o.Ey, &o.Ez, &o.nu_xy, &o.nu_xz, &o.nu_yz, &o.Gxy, &o.Gxz, &o.Gyz};
-    for (int i = 0; i < 9; ++i) {
-      *v[i] = require_number(t, file, "[[material]] (orthotropic)", ortho_keys[i]);
-      if (ortho_keys[i][0] != 'n') check_modulus(ortho_keys[i], *v[i]);
+    for (const auto& k : fem::kOrthotropicKeys) {
+      o.*k.member = require_number(t, file, "[[material]] (orthotropic)", k.key);
+      if (!k.poisson()) check_modulus(k.key, o.*k.member);
     }
     if (const std::string why = fem::orthotropic_problem(o); !why.empty())
       throw InputError(where(file, t), "material '" + m.name + "': " + why);

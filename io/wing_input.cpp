@@ -137,9 +137,12 @@ meshes::WingParams read_wing_params(const toml::table& root, const std::string& 
     if (kind == "isotropic") {
       p.balsa = fem::Material{p.balsa.name, E_L, 0.30, p.balsa.rho};
       r.number(balsa, "balsa", "nu", p.balsa.nu);
-      for (const char* k : {"grain", "E_x", "E_y", "E_z", "G_xy", "G_xz", "G_yz", "nu_xy", "nu_xz", "nu_yz"})
+      auto refuse = [&](const char* k) {
         if (const toml::node* n = balsa ? balsa->get(k) : nullptr)
           r.fail(*n, std::string("balsa.") + k + " needs balsa.elasticity = \"orthotropic\"");
+      };
+      refuse("grain");
+      for (const auto& k : fem::kOrthotropicKeys) refuse(k.key);
     } else if (kind == "orthotropic") {
       if (const toml::node* n = balsa ? balsa->get("nu") : nullptr)
         r.fail(*n, "balsa.nu is for isotropic balsa; orthotropic balsa takes nu_xy, nu_xz, nu_yz");
@@ -150,15 +153,7 @@ meshes::WingParams read_wing_params(const toml::table& root, const std::string& 
         else if (grain != "chord") r.fail(*n, "unknown balsa.grain \"" + grain + "\" (allowed: chord, span)");
       }
       fem::Orthotropic o = meshes::balsa_wood_handbook(E_L, g);
-      r.number(balsa, "balsa", "E_x", o.Ex);
-      r.number(balsa, "balsa", "E_y", o.Ey);
-      r.number(balsa, "balsa", "E_z", o.Ez);
-      r.number(balsa, "balsa", "G_xy", o.Gxy);
-      r.number(balsa, "balsa", "G_xz", o.Gxz);
-      r.number(balsa, "balsa", "G_yz", o.Gyz);
-      r.number(balsa, "balsa", "nu_xy", o.nu_xy);
-      r.number(balsa, "balsa", "nu_xz", o.nu_xz);
-      r.number(balsa, "balsa", "nu_yz", o.nu_yz);
+      for (const auto& k : fem::kOrthotropicKeys) r.number(balsa, "balsa", k.key, o.*k.member);
       p.balsa = fem::make_orthotropic(p.balsa.name, o, p.balsa.rho);
     } else {
       r.fail(*kn, "unknown balsa.elasticity \"" + kind + "\" (allowed: isotropic, orthotropic)");
