@@ -8,17 +8,13 @@
 #include "aeroelastic/bifurcation.hpp"
 #include "aeroelastic/flutter.hpp"
 #include "aeroelastic/nonlinear_wing.hpp"
+#include "tang_dowell_wing.hpp"
 
 namespace ae = halewing::aeroelastic;
 
 TEST(LcoFlutterBoundary, MarchingGrowsOrDecaysWhereTheLinearSolverSays) {
-  ae::BeamWing w;
-  w.span = 0.4508; w.chord = 0.0508; w.mass_per_length = 0.2351; w.inertia_per_length = 0.2056e-4;
-  w.elastic_axis = 0.5; w.center_of_mass = 0.49; w.EI_flap = 0.4186; w.EI_lag = 18.44; w.GJ = 0.9539;
-  w.damping_flap = 0.02; w.damping_lag = 0.02; w.damping_torsion = 0.031;
-  w.store.mass = 0.0417; w.store.inertia_flap = 0.3783e-5; w.store.inertia_lag = 0.9753e-4;
-  w.store.inertia_torsion = 0.9753e-4; w.store.aerodynamics = true;
-  const auto basis = halewing::modal::uniform_beam_basis(w.beam_properties(), 4, 1, 1, false, 401);
+  const ae::BeamWing w = ae::test_wings::tang_dowell_wing();
+  const auto basis = ae::test_wings::tang_dowell_basis(w);
   ae::AeroSettings aero;
   aero.kind = ae::AeroKind::Onera;
   aero.onera = ae::builtin_onera_set("tang-dowell-2001");
@@ -81,13 +77,8 @@ TEST(LcoFlutterBoundary, MarchingGrowsOrDecaysWhereTheLinearSolverSays) {
 // initial motion is still above the static threshold after 20 s but shrinks: 'decaying', not an
 // LCO; above flutter with stall it settles: 'lco' with growth 1.
 TEST(LcoFlutterBoundary, ShrinkingMotionIsDecayingAndSettledMotionIsLco) {
-  ae::BeamWing w;
-  w.span = 0.4508; w.chord = 0.0508; w.mass_per_length = 0.2351; w.inertia_per_length = 0.2056e-4;
-  w.elastic_axis = 0.5; w.center_of_mass = 0.49; w.EI_flap = 0.4186; w.EI_lag = 18.44; w.GJ = 0.9539;
-  w.damping_flap = 0.02; w.damping_lag = 0.02; w.damping_torsion = 0.031;
-  w.store.mass = 0.0417; w.store.inertia_flap = 0.3783e-5; w.store.inertia_lag = 0.9753e-4;
-  w.store.inertia_torsion = 0.9753e-4; w.store.aerodynamics = true;
-  const auto basis = halewing::modal::uniform_beam_basis(w.beam_properties(), 4, 1, 1, false, 401);
+  const ae::BeamWing w = ae::test_wings::tang_dowell_wing();
+  const auto basis = ae::test_wings::tang_dowell_basis(w);
   ae::AeroSettings aero;
   aero.onera = ae::builtin_onera_set("tang-dowell-2001");
   const auto fl = ae::analyse_flutter(ae::build_beam_wing(basis, w, ae::StripLayout{}, 0.0), aero, {25, 30, 35, 40});

@@ -14,19 +14,12 @@
 #include "aeroelastic/bifurcation.hpp"
 #include "aeroelastic/flutter.hpp"
 #include "aeroelastic/nonlinear_wing.hpp"
+#include "tang_dowell_wing.hpp"
 
 namespace ae = halewing::aeroelastic;
 namespace {
-ae::BeamWing wing() {
-  ae::BeamWing w;
-  w.span = 0.4508; w.chord = 0.0508; w.mass_per_length = 0.2351; w.inertia_per_length = 0.2056e-4;
-  w.elastic_axis = 0.5; w.center_of_mass = 0.49; w.EI_flap = 0.4186; w.EI_lag = 18.44; w.GJ = 0.9539;
-  w.damping_flap = 0.02; w.damping_lag = 0.02; w.damping_torsion = 0.031;
-  w.store.mass = 0.0417; w.store.inertia_flap = 0.3783e-5; w.store.inertia_lag = 0.9753e-4;
-  w.store.inertia_torsion = 0.9753e-4; w.store.aerodynamics = true;
-  return w;
-}
-halewing::modal::ModalBasis basis() { return halewing::modal::uniform_beam_basis(wing().beam_properties(), 4, 1, 1, false, 401); }
+ae::BeamWing wing() { return ae::test_wings::tang_dowell_wing(); }
+halewing::modal::ModalBasis basis() { return ae::test_wings::tang_dowell_basis(); }
 ae::AeroSettings aero() {
   ae::AeroSettings a;
   a.onera = ae::builtin_onera_set("tang-dowell-2001");

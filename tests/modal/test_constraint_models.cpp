@@ -157,6 +157,7 @@ fem::Section section(const std::string& group, fem::SectionKind kind, double t =
 
 constexpr double kL = 0.4508, kB = 0.0127, kT = 0.00127;
 constexpr double kStoreMass = 0.0417, kStoreY = 0.0484;
+constexpr double kStoreIphi = kStoreMass * kStoreY * kStoreY;  // the two masses' polar inertia
 
 // Clamped quad8 strip in the x-y plane; groups "surface", "root" (x = 0), "tip" (x = L).
 fem::Model strip_model(int nx, int ny) {
@@ -186,6 +187,18 @@ fem::PointMass point_mass(const Vector3d& x, double mass, const std::string& att
   pm.position = x;
   pm.mass = mass;
   pm.attach = attach;
+  return pm;
+}
+
+// The tip store centred at chord position y0 on the "tip" group, as two point masses at +-kStoreY
+// (their translations carry the polar inertia) or as one mass with I_xx = I_zz = I_phi.
+std::vector<fem::PointMass> two_mass_store(double y0 = 0) {
+  return {point_mass(Vector3d(kL, y0 + kStoreY, 0), kStoreMass / 2, "tip"),
+          point_mass(Vector3d(kL, y0 - kStoreY, 0), kStoreMass / 2, "tip")};
+}
+std::vector<fem::PointMass> one_mass_store(double y0 = 0) {
+  std::vector<fem::PointMass> pm = {point_mass(Vector3d(kL, y0, 0), kStoreMass, "tip")};
+  pm[0].inertia = Eigen::Vector3d(kStoreIphi, 0, kStoreIphi).asDiagonal();
   return pm;
 }
 
@@ -262,10 +275,9 @@ TEST(ConstraintModels, StripWithTipMassMatchesEq26) {
 // (+0.67 %); 1B 2.5554 vs 2.5514 (+0.16 %); 1C (j = 0.0187) 25.280 vs 25.276 (+0.02 %).
 TEST(ConstraintModels, TipStoreOfTwoMassesOnOneLinkMatchesEq27) {
   fem::Model model = strip_model(40, 8);
-  model.point_masses = {point_mass(Vector3d(kL, kStoreY, 0), kStoreMass / 2, "tip"),
-                        point_mass(Vector3d(kL, -kStoreY, 0), kStoreMass / 2, "tip")};
+  model.point_masses = two_mass_store();
   const StripBeam s = strip_beam();
-  const double Iphi = kStoreMass * kStoreY * kStoreY;
+  const double Iphi = kStoreIphi;
   const double r = Iphi / (s.mK2 * kL);  // I_phi / (m K^2 L): the reciprocal of eq. 2.7's right side
   const double beta = modal::torsion_roots(r, 1)[0];
   const double f1T = modal::torsion_frequency_hz(beta, s.GJ, s.mK2, kL);
@@ -285,8 +297,7 @@ TEST(ConstraintModels, TipStoreOfTwoMassesOnOneLinkMatchesEq27) {
   EXPECT_NEAR(fe.r.system.total_mass, s.m * kL + kStoreMass, 1e-9);
 
   fem::Model one = strip_model(40, 8);
-  one.point_masses = {point_mass(Vector3d(kL, 0, 0), kStoreMass, "tip")};
-  one.point_masses[0].inertia = Eigen::Vector3d(Iphi, 0, Iphi).asDiagonal();
+  one.point_masses = one_mass_store();
   const modal::ModalResult r1 = modal::run_modal(one);
   ASSERT_EQ(r1.frequencies_hz.size(), fe.r.frequencies_hz.size());
   // The two models are algebraically identical but assemble through different constraint chains,
@@ -306,12 +317,9 @@ TEST(ConstraintModels, TipStoreOfTwoMassesOnOneLinkMatchesEq27) {
 TEST(ConstraintModels, OneMassStoreInertiaCountsAsTorsionInLabels) {
   const double y0 = 0.005;
   fem::Model two = strip_model(40, 8);
-  two.point_masses = {point_mass(Vector3d(kL, y0 + kStoreY, 0), kStoreMass / 2, "tip"),
-                      point_mass(Vector3d(kL, y0 - kStoreY, 0), kStoreMass / 2, "tip")};
+  two.point_masses = two_mass_store(y0);
   fem::Model one = strip_model(40, 8);
-  one.point_masses = {point_mass(Vector3d(kL, y0, 0), kStoreMass, "tip")};
-  const double Iphi = kStoreMass * kStoreY * kStoreY;
-  one.point_masses[0].inertia = Eigen::Vector3d(Iphi, 0, Iphi).asDiagonal();
+  one.point_masses = one_mass_store(y0);
   const modal::ModalResult r1 = modal::run_modal(one), r2 = modal::run_modal(two);
   const auto ids1 = modal::identify_modes(one.mesh, r1);
   const auto ids2 = modal::identify_modes(two.mesh, r2);
