@@ -156,3 +156,64 @@ TEST(LongDesignCurves, StoreTorsion) {
     EXPECT_NEAR(f["1T"][i] / f["1T"][0] / std::sqrt(S), 1.0, 0.05) << "d_N " << d;
   }
 }
+
+namespace {
+// Largest relative change over the sweep, max |f(d)/f(0) - 1|.
+double change(const std::vector<double>& f) {
+  double c = 0;
+  for (double x : f) c = std::max(c, std::abs(x / f[0] - 1));
+  return c;
+}
+}  // namespace
+
+// Figure 2.5 (solid spar with perfectly bonded balsa, the dissertation's isotropic balsa). The
+// dissertation: flap and torsion curves flattened, f1C tending to a nonzero value as d_N -> 1, and
+// f1C about 5 % above the spar alone at d_N = 0. The balsa's bending stiffness does not depend on
+// d_N, so the notches can only cut the spar's share: "flattened" is asserted as at most a quarter of
+// the spar alone's change over the same d_N (the spar loses 41 % in flap, 55 % in torsion); the
+// chordwise stiffness that remains when the spar's web is nearly cut through is the balsa's, so
+// f1C at d_N = 0.9 keeps at least half its d_N = 0 value (the spar alone keeps 7 %).
+TEST(LongDesignCurves, BalsaFlattensTheCurves) {
+  auto spar = sweep("spar");
+  auto balsa = sweep("spar-balsa");
+  print("spar-balsa", balsa);
+  ASSERT_EQ(balsa["1B"].size(), kDn.size());
+  for (const char* l : {"1B", "2B", "1T"}) {
+    std::printf("%s change over d_N: spar %.3f, with balsa %.3f\n", l, change(spar[l]), change(balsa[l]));
+    EXPECT_LT(change(balsa[l]), 0.25 * change(spar[l])) << l;
+  }
+  EXPECT_GT(balsa["1C"].back(), 0.5 * balsa["1C"][0]);
+  // The 5 % statement is a number the model disagrees with (docs/design-curves.md): reported.
+  const double c0 = balsa["1C"][0] / spar["1C"][0] - 1;
+  std::printf("balsa f1C at d_N = 0: %+.1f %% of the spar alone (dissertation about +5 %%)\n", 100 * c0);
+  RecordProperty("balsa_f1C_increase_at_dN0_percent", std::to_string(100 * c0));
+}
+
+// Figures 2.7-2.10 (combined effects). The dissertation: with ribs, balsa and store the flap and
+// torsion frequencies lie below the spar alone's and hardly depend on d_N. The store's inertia
+// dominates both modes and the balsa's stiffness does not depend on d_N; asserted as a change of
+// at most 10 % over the sweep (the spar alone changes 41 % and 55 %). Torsion below the spar alone
+// at every d_N is asserted (the store's I_phi is 170 times the spar's polar inertia). Flap below the
+// spar alone is reported, not asserted: the model disagrees at d_N = 0.9 (0.752 against 0.594),
+// because its perfectly bonded isotropic balsa is far stiffer than the dissertation's FE model's
+// (with store, d_N = 0.5: f1B 3.97 Hz against the dissertation's 2.66, Table 2.1 in
+// docs/design-curves.md), so the flat combined curve sits above the notched spar's once the notches
+// are deep. With the store f1B and f2B separate (they coincide for the spar alone): f1B / f2B < 0.9.
+TEST(LongDesignCurves, CombinedEffectsFlatAndBelowTheSpar) {
+  auto spar = sweep("spar");
+  auto all = sweep("spar-ribs-balsa-store");
+  print("spar-ribs-balsa-store", all);
+  ASSERT_EQ(all["1B"].size(), kDn.size());
+  for (const char* l : {"1B", "1T"}) {
+    std::printf("%s change over d_N with ribs, balsa and store: %.3f (spar alone %.3f)\n", l, change(all[l]),
+                change(spar[l]));
+    EXPECT_LT(change(all[l]), 0.10) << l;
+  }
+  for (size_t i = 0; i < kDn.size(); ++i) {
+    EXPECT_LT(all["1T"][i], spar["1T"][i]) << "1T d_N " << kDn[i];
+    EXPECT_LT(all["1B"][i] / all["2B"][i], 0.9) << "d_N " << kDn[i];
+    std::printf("d_N %.1f f1B with ribs, balsa and store / spar alone: %.3f (dissertation: below 1)\n", kDn[i],
+                all["1B"][i] / spar["1B"][i]);
+  }
+  RecordProperty("combined_f1B_over_spar_at_dN09", std::to_string(all["1B"].back() / spar["1B"].back()));
+}
