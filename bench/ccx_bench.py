@@ -213,6 +213,9 @@ def wing_msh_model(args, toml, d):
     subprocess.run([args.bin, "convert", ctoml, "--to", "calculix", "--modes", "10", "--out", cinp], check=True,
                    stdout=subprocess.DEVNULL)
     out = [f'name = {json.dumps(src.get("name", "wing") + "-msh")}', "", "[mesh]", 'file = "wing.msh"']
+    if "balsa" in comps and "ribs" in comps and src.get("balsa", {}).get("rib_bond", "none") != "perfect":
+        # Unbonded balsa-rib faces: the balsa's nodes there are copies of the rib's, meant to stay apart.
+        out.append('coincident_nodes = "separate"')
     for k, (group, kind, mat, thick) in enumerate(deck_sections(cinp)):
         out += ["", "[[material]]", f'name = "m{k}_{group}"'] + [f"{a} = {b!r}" for a, b in mat.items()]
         out += ["", "[[section]]", f'group = "{group}"', f'kind = "{kind}"', f'material = "m{k}_{group}"']

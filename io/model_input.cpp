@@ -137,7 +137,11 @@ void check_name(const toml::table& root, const std::string& file, const std::str
 
 // Checks of the mesh against the model, before any matrix: element shapes, duplicate nodes,
 // parts and supports (fem/connectivity.hpp).
-void check_mesh_and_supports(const fem::Model& model, const meshes::MshLines& lines, bool allow_rigid_body_modes) {
+// separate_coincident: [mesh] coincident_nodes = "separate", the user's word that distinct nodes at
+// one place are meant to stay unconnected (an unbonded interface, such as the parametric wing's
+// rib_bond = "none" between ribs and balsa).
+void check_mesh_and_supports(const fem::Model& model, const meshes::MshLines& lines, bool allow_rigid_body_modes,
+                             bool separate_coincident) {
   const fem::Mesh& mesh = model.mesh;
   std::vector<std::pair<std::string, std::vector<int>>> used;
   for (const auto& sec : model.sections) used.emplace_back(sec.group, mesh.find_group(sec.group)->elements);
@@ -162,7 +166,7 @@ void check_mesh_and_supports(const fem::Model& model, const meshes::MshLines& li
       lo = lo.cwiseMin(mesh.nodes[size_t(n)]);
       hi = hi.cwiseMax(mesh.nodes[size_t(n)]);
     }
-  if (!nodes.empty()) {
+  if (!nodes.empty() && !separate_coincident) {
     const std::vector<int> part_of = fem::part_of_nodes(model, parts);
     const double tol = 1e-8 * std::max((hi - lo).norm(), 1e-3);
     for (auto [a, b] : meshes::find_coincident_nodes(mesh, nodes, tol)) {
@@ -174,7 +178,8 @@ void check_mesh_and_supports(const fem::Model& model, const meshes::MshLines& li
                        "nodes " + std::to_string(mesh.node_tags[size_t(a)]) + " and " +
                            std::to_string(mesh.node_tags[size_t(b)]) + " are at the same place " + at +
                            " but are separate nodes, so the elements on either side are not connected: merge "
-                           "duplicate nodes in Gmsh (Geometry.Tolerance, Coherence Mesh) or join the parts with a [[tie]]");
+                           "duplicate nodes in Gmsh (Geometry.Tolerance, Coherence Mesh), join the parts with a [[tie]], "
+                           "or set [mesh] coincident_nodes = \"separate\" if they are meant to stay apart");
     }
   }
   // A rigid link or point mass on solid nodes (translations only) that all lie on one line through
@@ -237,8 +242,13 @@ fem::Model interpret(toml::table& root, const std::string& path) {
   if (!mn) throw InputError(path, 0, "missing [mesh] table (or [wing] for the parametric wing)");
   if (!mn->is_table()) throw InputError(where(path, *mn), "'mesh' must be a table: [mesh] with file = \"NAME.msh\"");
   const toml::table& mt = *mn->as_table();
-  check_keys(mt, path, "mesh", {"file"});
+  check_keys(mt, path, "mesh", {"file", "coincident_nodes"});
   const std::string mesh_file = require_string(mt, path, "[mesh]", "file");
+  const std::string coincident = get_string(mt, path, "coincident_nodes", "error");
+  if (coincident != "error" && coincident != "separate")
+    throw InputError(where(path, *mt.get("coincident_nodes")),
+                     "coincident_nodes must be \"error\" (distinct nodes at one place are a meshing mistake) or "
+                     "\"separate\" (they are meant to stay unconnected), not \"" + coincident + "\"");
   fs::path mesh_path = fs::path(mesh_file).is_absolute() ? fs::path(mesh_file) : fs::path(path).parent_path() / mesh_file;
   std::error_code ec;
   if (!fs::is_regular_file(mesh_path, ec))
@@ -368,7 +378,7 @@ fem::Model interpret(toml::table& root, const std::string& path) {
   });
 
   const bool allow_rigid_body_modes = read_solver(root, path, model.solver);
-  check_mesh_and_supports(model, msh_lines, allow_rigid_body_modes);
+  check_mesh_and_supports(model, msh_lines, allow_rigid_body_modes, coincident == "separate");
   return model;
 }
 

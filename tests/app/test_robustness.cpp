@@ -204,6 +204,11 @@ std::vector<BadCase> bad_cases() {
        "has no elements in the mesh"},
       {"coincident_nodes", kTwo, "coincident_nodes.msh", Names::Mesh, 40, "nodes 6 and 11 are at the same place (0, 0.1, 0)"},
       {"unsupported_part", kTwo, "separate_parts.msh", Names::Model, 18, "the part of group 'flap'"},
+      // coincident_nodes = "separate" keeps the nodes apart: the flap is then a part nothing supports.
+      {"coincident_nodes_separate", replace(kTwo, "file = \"MESH\"", "file = \"MESH\"\ncoincident_nodes = \"separate\""),
+       "coincident_nodes.msh", Names::Model, 19, "the part of group 'flap'"},
+      {"coincident_nodes_value", with("file = \"MESH\"", "file = \"MESH\"\ncoincident_nodes = \"merge\""), "good.msh",
+       Names::Model, 5, "coincident_nodes must be \"error\""},
       {"hinge_mechanism", replace(kBar, "group = \"root\"", "group = \"edge\""), "bar.msh", Names::Model, 18,
        "is a mechanism: the [[fix]] of 'edge' leaves 1 rigid-body motion free (rotation about x)"},
       {"fix_one_dof_only", with("dofs = \"all\"", "dofs = [\"uz\"]"), "good.msh", Names::Model, 18, "is a mechanism"},
@@ -317,6 +322,20 @@ TEST(GoodInput, AllowRigidBodyModesReturnsThem) {
   ASSERT_EQ(f.size(), 7u);
   for (int k = 0; k < 6; ++k) EXPECT_LT(std::abs(f[k]), 1e-2) << "mode " << k + 1;
   EXPECT_GT(f[6], 1.0);  // the clamped strip's first bending (about 8 Hz for 4 quad4 in 1 m)
+}
+
+// coincident_nodes = "separate": coincident but unconnected is the same structure as apart. The
+// flap of coincident_nodes.msh floats free (six rigid-body modes) and the clamped plate's modes are
+// those of separate_parts.msh, where the flap lies 5 cm away (same elements, so to round-off).
+TEST(GoodInput, SeparateCoincidentNodesStayUnconnected) {
+  std::string t = replace(kTwo, "modes = 4", "modes = 8\nallow_rigid_body_modes = true");
+  const auto apart = frequencies(run_good(t, "separate_parts.msh", "apart"));
+  t = replace(t, "file = \"MESH\"", "file = \"MESH\"\ncoincident_nodes = \"separate\"");
+  const auto f = frequencies(run_good(t, "coincident_nodes.msh", "coincident"));
+  ASSERT_EQ(f.size(), 8u);
+  ASSERT_EQ(apart.size(), 8u);
+  for (int k = 0; k < 6; ++k) EXPECT_LT(std::abs(f[k]), 1e-2) << "mode " << k + 1;
+  for (int k = 6; k < 8; ++k) EXPECT_NEAR(f[k] / apart[k], 1.0, 1e-8) << "mode " << k + 1;
 }
 
 // An --out that is an existing file is refused before anything is written, and the file survives.
