@@ -14,6 +14,11 @@ if(HALEWING_SANITIZE)
   # No recovery: a UBSan finding must fail the test that hits it, not only print (scripts/sanitize).
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+  # Eigen switches to its own aligned allocator when __SANITIZE_ADDRESS__ is defined, but the
+  # uninstrumented libgmsh keeps glibc malloc behind the same (interposed) Eigen template symbols:
+  # a block allocated by one is freed by the other (bad free in getElementProperties for a pyramid).
+  # ASan's malloc is 16-byte aligned on x86-64, all Eigen needs without AVX, so keep plain malloc.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 option(HALEWING_FUZZ "Build the libFuzzer targets of fuzz/ (clang++; instruments the whole tree)" OFF)
 if(HALEWING_FUZZ)
