@@ -16,18 +16,6 @@ struct Orthotropic {
   double Gxy = 0, Gxz = 0, Gyz = 0;
 };
 
-// The nine constants by their input-file key, in CalculiX's ENGINEERING CONSTANTS order: the one
-// list every reader walks, so a key cannot be spelt differently in two inputs.
-struct OrthotropicKey {
-  const char* key;
-  double Orthotropic::*member;
-  bool poisson() const { return key[0] == 'n'; }
-};
-inline constexpr OrthotropicKey kOrthotropicKeys[] = {
-    {"E_x", &Orthotropic::Ex},       {"E_y", &Orthotropic::Ey},       {"E_z", &Orthotropic::Ez},
-    {"nu_xy", &Orthotropic::nu_xy}, {"nu_xz", &Orthotropic::nu_xz}, {"nu_yz", &Orthotropic::nu_yz},
-    {"G_xy", &Orthotropic::Gxy},     {"G_xz", &Orthotropic::Gxz},     {"G_yz", &Orthotropic::Gyz}};
-
 struct Material {
   std::string name;
   double E = 0.0;    // Young's modulus, Pa (orthotropic: E_x, used only for scale checks)

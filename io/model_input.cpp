@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 
+#include "io/orthotropic_keys.hpp"
 #include "io/toml_util.hpp"
 #include "meshes/gmsh_io.hpp"
 #include "io/wing_hook.hpp"
@@ -29,7 +30,7 @@ fem::Material read_material(const toml::table& t, const std::string& file) {
   m.name = require_string(t, file, "[[material]]", "name");
   m.rho = require_number(t, file, "[[material]]", "rho");
   bool ortho = false;
-  for (const auto& k : fem::kOrthotropicKeys) ortho = ortho || t.get(k.key);
+  for (const auto& k : kOrthotropicKeys) ortho = ortho || t.get(k.key);
   // Beyond any engineering material: almost always a unit slip (E is in Pa, rho in kg/m^3).
   auto check_modulus = [&](const char* key, double v) {
     if (!(v > 0)) throw InputError(where(file, *t.get(key)), "material '" + m.name + "': " + key + " must be positive");
@@ -44,7 +45,7 @@ fem::Material read_material(const toml::table& t, const std::string& file) {
         throw InputError(where(file, *n), "material '" + m.name + "': " + k +
                                               " does not go with the orthotropic constants E_x ... G_yz");
     fem::Orthotropic o;
-    for (const auto& k : fem::kOrthotropicKeys) {
+    for (const auto& k : kOrthotropicKeys) {
       o.*k.member = require_number(t, file, "[[material]] (orthotropic)", k.key);
       if (!k.poisson()) check_modulus(k.key, o.*k.member);
     }

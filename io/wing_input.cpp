@@ -5,6 +5,7 @@
 #include <set>
 
 #include "fem/errors.hpp"
+#include "io/orthotropic_keys.hpp"
 
 namespace halewing::io {
 namespace {
@@ -142,7 +143,7 @@ meshes::WingParams read_wing_params(const toml::table& root, const std::string& 
           r.fail(*n, std::string("balsa.") + k + " needs balsa.elasticity = \"orthotropic\"");
       };
       refuse("grain");
-      for (const auto& k : fem::kOrthotropicKeys) refuse(k.key);
+      for (const auto& k : kOrthotropicKeys) refuse(k.key);
     } else if (kind == "orthotropic") {
       if (const toml::node* n = balsa ? balsa->get("nu") : nullptr)
         r.fail(*n, "balsa.nu is for isotropic balsa; orthotropic balsa takes nu_xy, nu_xz, nu_yz");
@@ -153,7 +154,7 @@ meshes::WingParams read_wing_params(const toml::table& root, const std::string& 
         else if (grain != "chord") r.fail(*n, "unknown balsa.grain \"" + grain + "\" (allowed: chord, span)");
       }
       fem::Orthotropic o = meshes::balsa_wood_handbook(E_L, g);
-      for (const auto& k : fem::kOrthotropicKeys) r.number(balsa, "balsa", k.key, o.*k.member);
+      for (const auto& k : kOrthotropicKeys) r.number(balsa, "balsa", k.key, o.*k.member);
       p.balsa = fem::make_orthotropic(p.balsa.name, o, p.balsa.rho);
     } else {
       r.fail(*kn, "unknown balsa.elasticity \"" + kind + "\" (allowed: isotropic, orthotropic)");
