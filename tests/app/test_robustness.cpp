@@ -448,6 +448,7 @@ TEST(Output, RemoveStagedOutputsRestoresAndRemoves) {
 #define HALEWING_FUZZ_NO_MAIN
 #include "fuzz/fuzz_model_toml.cpp"
 #include "fuzz/fuzz_msh.cpp"
+#include "fuzz/fuzz_wing_toml.cpp"
 
 namespace {
 std::vector<fs::path> corpus(const char* name) {
@@ -464,6 +465,23 @@ TEST(FuzzCorpus, ModelToml) {
     const std::string s = slurp(f);
     EXPECT_NO_THROW(halewing::fuzz::fuzz_model_toml(reinterpret_cast<const uint8_t*>(s.data()), s.size())) << f;
   }
+}
+
+TEST(FuzzCorpus, WingToml) {
+  const auto files = corpus("wing_toml");
+  ASSERT_GE(files.size(), 8u);
+  int accepted = 0;
+  for (const auto& f : files) {
+    const std::string s = slurp(f);
+    bool ok = false;
+    EXPECT_NO_THROW(ok = halewing::fuzz::wing_toml_accepted(reinterpret_cast<const uint8_t*>(s.data()), s.size())) << f;
+    accepted += ok;
+    // The seeds copied from examples/ and bench/ and the hand-written ones are valid models: the
+    // fuzzer must start from inputs that reach the mass computation, not only the error paths.
+    const std::string name = f.filename().string();
+    if (name.rfind("crash-", 0) != 0 && name.rfind("bad-", 0) != 0) EXPECT_TRUE(ok) << f << " is refused";
+  }
+  EXPECT_GE(accepted, 8);
 }
 
 TEST(FuzzCorpus, Msh) {
