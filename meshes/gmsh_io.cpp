@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -94,8 +96,14 @@ bool loads_in_child(const std::string& path) {
     }
     _exit(0);
   }
+  // A signal (a profiler's or libFuzzer's timer) interrupts waitpid with EINTR: wait again, or the
+  // child would be left a zombie and the damaged file read in this process after all.
   int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return true;
+  pid_t w;
+  do {
+    w = waitpid(pid, &status, 0);
+  } while (w < 0 && errno == EINTR);
+  if (w < 0) return true;
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
