@@ -180,6 +180,18 @@ std::string fmt(double v) {
   return b;
 }
 
+// A design curve as the dissertation draws it: symbols at the computed points, a piecewise cubic
+// spline between them; curve `index` gets its own colour, dash pattern and marker shape.
+void add_curve(std::vector<io::Series>& series, const std::string& label, const std::vector<double>& x,
+               const std::vector<double>& y, int index) {
+  const bool spline = x.size() >= 2;
+  series.push_back({label, x, y, false, true, index, 1 + index, index, spline});
+  if (spline) {
+    auto [sx, sy] = io::CubicSpline(x, y).sample(101);
+    series.push_back({"", sx, sy, true, false, index, 1 + index});
+  }
+}
+
 void write_figures(const fs::path& dir, const io::SweepResult& r, const std::string& title) {
   // One figure per value of the second (and further) keys: f/f_ub against the first key.
   std::map<std::vector<double>, std::vector<const io::SweepPoint*>> groups;
@@ -200,13 +212,7 @@ void write_figures(const fs::path& dir, const io::SweepResult& r, const std::str
           y.push_back(p->modes[li].f_over_fub);
         }
       if (x.empty()) continue;
-      // Each mode its own colour, dash pattern and marker shape.
-      series.push_back({"f" + label, x, y, false, true, color, 1 + color, color, x.size() >= 2});
-      if (x.size() >= 2) {
-        auto [sx, sy] = io::CubicSpline(x, y).sample(101);
-        series.push_back({"", sx, sy, true, false, color, 1 + color});
-      }
-      ++color;
+      add_curve(series, "f" + label, x, y, color++);
     }
     if (series.empty()) continue;
     std::string base = "f_over_fub";
@@ -445,7 +451,6 @@ struct PlotArgs {
   std::string title;
 };
 
-// Each curve (configuration and mode) gets its own colour, dash pattern and marker shape.
 int run_sweep_plot(const PlotArgs& a) {
   if (a.curves.empty()) throw InputError("--curve", 0, "at least one --curve NAME=DIR/sweep.json");
   std::vector<io::Series> series;
@@ -472,12 +477,7 @@ int run_sweep_plot(const PlotArgs& a) {
         }
       if (x.empty()) continue;
       const std::string lab = a.modes.size() > 1 ? name + " f" + label : name;
-      series.push_back({lab, x, y, false, true, color, 1 + color, color, x.size() >= 2});
-      if (x.size() >= 2) {
-        auto [sx, sy] = io::CubicSpline(x, y).sample(101);
-        series.push_back({"", sx, sy, true, false, color, 1 + color});
-      }
-      ++color;
+      add_curve(series, lab, x, y, color++);
     }
   }
   const fs::path base = a.out.empty() ? fs::path("out/sweep-plot") : fs::path(a.out);

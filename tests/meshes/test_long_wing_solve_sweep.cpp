@@ -12,6 +12,7 @@
 #include "meshes/wing_builder.hpp"
 #include "modal/modal_analysis.hpp"
 #include "modal/mode_labels.hpp"
+#include "test_wing_common.hpp"
 
 using namespace halewing;
 using meshes::BalsaBond;
@@ -43,12 +44,7 @@ const Config kConfigs[] = {
 TEST(LongWingSolveSweep, EveryConfigurationSolvesAtEveryStepDepth) {
   for (const Config& c : kConfigs) {
     for (int k = 0; k <= 9; ++k) {
-      meshes::WingParams p;
-      p.span_size = 0.015;
-      p.section_size = 0.005;
-      p.width_elements = 2;
-      p.thickness_elements = 2;
-      p.nose_elements = 3;
+      meshes::WingParams p = wing_test::coarse_wing();
       p.spar_model = c.spar;
       p.rib_model = c.ribs;
       p.with_ribs = c.with_ribs;

@@ -11,8 +11,21 @@
 #include <vector>
 
 #include "fem/model.hpp"
+#include "meshes/wing_params.hpp"
 
 namespace wing_test {
+
+// Coarse mesh controls (a few thousand DOFs per wing): for tests of topology, masses and that every
+// configuration solves, not of converged frequencies.
+inline halewing::meshes::WingParams coarse_wing() {
+  halewing::meshes::WingParams p;
+  p.span_size = 0.015;
+  p.section_size = 0.005;
+  p.width_elements = 2;
+  p.thickness_elements = 2;
+  p.nose_elements = 3;
+  return p;
+}
 
 using halewing::fem::ElementType;
 

@@ -15,19 +15,7 @@ using namespace halewing;
 using meshes::BalsaBond;
 using meshes::PartModel;
 
-namespace {
-
-meshes::WingParams coarse() {
-  meshes::WingParams p;
-  p.span_size = 0.015;
-  p.section_size = 0.005;
-  p.width_elements = 2;
-  p.thickness_elements = 2;
-  p.nose_elements = 3;
-  return p;
-}
-
-}  // namespace
+using wing_test::coarse_wing;
 
 // In each notch the spar spans exactly |y| <= b_s (1 - d_N) / 2; between notches |y| <= b_s / 2.
 TEST(WingMesh, SparWidthAtNotches) {
@@ -60,7 +48,7 @@ TEST(WingMesh, SparWidthAtNotches) {
 // Released bonds: the balsa is a separate mesh (coincident pairs) re-attached by ties.
 TEST(WingMesh, BalsaInterfaceNodesPerBond) {
   for (BalsaBond bond : {BalsaBond::Perfect, BalsaBond::SlipThinEdges, BalsaBond::SlipWideFaces, BalsaBond::Corners}) {
-    meshes::WingParams p = coarse();
+    meshes::WingParams p = coarse_wing();
     p.spar_model = PartModel::Solid;
     p.with_ribs = p.with_store = false;
     p.balsa_bond = bond;
@@ -107,7 +95,7 @@ TEST(WingMesh, BalsaRibBondCutsAtRibPlanes) {
                  Case{PartModel::Solid, PartModel::Shell, BalsaBond::Perfect},
                  Case{PartModel::Solid, PartModel::Solid, BalsaBond::Corners}})
     for (double mass_none = 0; BalsaRibBond rb : {BalsaRibBond::None, BalsaRibBond::Perfect}) {
-      meshes::WingParams p = coarse();
+      meshes::WingParams p = coarse_wing();
       p.spar_model = c.spar;
       p.rib_model = c.ribs;
       p.balsa_bond = c.bond;
@@ -179,7 +167,7 @@ TEST(WingMesh, BalsaRibBondCutsAtRibPlanes) {
 }
 
 TEST(WingMesh, ShellSparTiesSolidParts) {
-  meshes::WingParams p = coarse();
+  meshes::WingParams p = coarse_wing();
   p.rib_model = PartModel::Solid;
   const fem::Model m = meshes::build_wing_model(p);
   ASSERT_EQ(m.ties.size(), 2u);
@@ -190,7 +178,7 @@ TEST(WingMesh, ShellSparTiesSolidParts) {
 }
 
 TEST(WingMesh, MshRoundTrip) {
-  meshes::WingParams p = coarse();
+  meshes::WingParams p = coarse_wing();
   p.spar_model = PartModel::Solid;
   p.balsa_bond = BalsaBond::Corners;
   const std::filesystem::path dir = std::filesystem::path(HALEWING_BINARY_DIR) / "test_wing_mesh_out";
@@ -218,7 +206,7 @@ namespace {
 void sweep(const char* name, PartModel spar, PartModel ribs, bool with_ribs, bool with_balsa, bool with_store,
            BalsaBond bond = BalsaBond::Perfect) {
   for (int k = 0; k <= 9; ++k) {
-    meshes::WingParams p = coarse();
+    meshes::WingParams p = coarse_wing();
     p.spar_model = spar;
     p.rib_model = ribs;
     p.with_ribs = with_ribs;
