@@ -45,6 +45,7 @@ TEST(LongWingSolveSweep, EveryConfigurationSolvesAtEveryStepDepth) {
   for (const Config& c : kConfigs) {
     for (int k = 0; k <= 9; ++k) {
       meshes::WingParams p = wing_test::coarse_wing();
+      p.thickness_elements = 2;
       p.spar_model = c.spar;
       p.rib_model = c.ribs;
       p.with_ribs = c.with_ribs;

@@ -22,7 +22,6 @@ inline halewing::meshes::WingParams coarse_wing() {
   p.span_size = 0.015;
   p.section_size = 0.005;
   p.width_elements = 2;
-  p.thickness_elements = 2;
   p.nose_elements = 3;
   return p;
 }
