@@ -3,6 +3,8 @@
 // example's integrator (rk4, dt = 2e-3) against rk4 at dt = 5e-4 at two LCO speeds.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
@@ -50,6 +52,13 @@ fs::path variant(const fs::path& dir, const std::vector<std::pair<std::string, s
 const std::vector<std::pair<std::string, std::string>> kShort = {
     {"speeds = \"30:0.1:40\"", "speeds = \"31:1:35\""}, {"duration_s = 200.0", "duration_s = 20.0"},
     {"rms_window_s = 10.0", "rms_window_s = 5.0"}, {"time_series_speed = 35.0", "time_series_speed = 32.0"}};
+// The first four comma-separated fields of a bifurcation.csv row: branch, speed, rms, status.
+std::array<std::string, 4> first_fields(const std::string& line) {
+  std::array<std::string, 4> f;
+  std::stringstream ss(line);
+  for (auto& x : f) std::getline(ss, x, ',');
+  return f;
+}
 }  // namespace
 
 TEST(LcoCommand, WritesTheBifurcationContract) {
@@ -65,12 +74,7 @@ TEST(LcoCommand, WritesTheBifurcationContract) {
   double last_up = 0;
   while (std::getline(csv, line)) {
     ++rows;
-    std::stringstream ss(line);
-    std::string branch, speed, rms, status;
-    std::getline(ss, branch, ',');
-    std::getline(ss, speed, ',');
-    std::getline(ss, rms, ',');
-    std::getline(ss, status, ',');
+    const auto [branch, speed, rms, status] = first_fields(line);
     EXPECT_TRUE(branch == "up" || branch == "down") << line;
     EXPECT_TRUE(status == "static" || status == "lco" || status == "diverged") << line;
     if (status != "diverged") EXPECT_FALSE(rms.empty()) << line;
@@ -127,12 +131,7 @@ TEST(LcoCommand, ExampleStepMatchesTheSmallStep) {
     std::string line;
     std::getline(csv, line);
     while (std::getline(csv, line)) {
-      std::stringstream ss(line);
-      std::string branch, speed, r, status;
-      std::getline(ss, branch, ',');
-      std::getline(ss, speed, ',');
-      std::getline(ss, r, ',');
-      std::getline(ss, status, ',');
+      const auto [branch, speed, r, status] = first_fields(line);
       if (branch == "up") {
         EXPECT_EQ(status, "lco") << line;
         rms.push_back(std::stod(r));
