@@ -34,13 +34,6 @@ fs::path temp_beside(const fs::path& target) {
   return dir / ("." + target.filename().string() + ".tmp-" + random_suffix());
 }
 
-void create_parent(const fs::path& target) {
-  if (!target.has_parent_path()) return;
-  std::error_code ec;
-  fs::create_directories(target.parent_path(), ec);
-  if (ec) throw InputError(target.parent_path().string(), 0, "cannot create the output directory: " + ec.message());
-}
-
 // One record per live temporary or staged directory. The lock also serialises commits against the
 // interrupt clean-up, so that the clean-up sees either the state before a commit's renames or the
 // state after them, never the moment between "old moved aside" and "new moved in".
@@ -57,6 +50,20 @@ struct Registry {
 Registry& registry() {
   static Registry* r = new Registry;  // never destroyed: the signal thread may use it during exit
   return *r;
+}
+
+// Directories are created under the registry lock: once the interrupt clean-up holds it for good, a
+// writer still running blocks here instead of re-creating a staged directory the clean-up removed.
+void create_directories_locked(const fs::path& dir, std::error_code& ec) {
+  std::lock_guard lock(registry().mutex);
+  fs::create_directories(dir, ec);
+}
+
+void create_parent(const fs::path& target) {
+  if (!target.has_parent_path()) return;
+  std::error_code ec;
+  create_directories_locked(target.parent_path(), ec);
+  if (ec) throw InputError(target.parent_path().string(), 0, "cannot create the output directory: " + ec.message());
 }
 
 int add_entry(Entry e) {
@@ -79,6 +86,12 @@ void drop_entry(int slot) {
   r.entries[size_t(slot)] = Entry{};
 }
 }  // namespace
+
+void create_output_directories(const fs::path& dir) {
+  std::error_code ec;
+  create_directories_locked(dir, ec);
+  if (ec) throw InputError(dir.string(), 0, "cannot create the output directory: " + ec.message());
+}
 
 void write_file_atomic(const fs::path& path, const std::function<void(std::ostream&)>& writer) {
   AtomicPath ap(path);
@@ -142,7 +155,7 @@ StagedDirectory::StagedDirectory(fs::path target) : target_(output_target(std::m
   e.target = target_;
   e.old = old_;
   slot_ = add_entry(std::move(e));  // before creating it: an interrupt in between still removes it
-  fs::create_directories(stage_, ec);
+  create_directories_locked(stage_, ec);
   if (ec) {
     drop_entry(slot_);
     throw InputError(parent.string(), 0, "cannot create the output directory: " + ec.message());

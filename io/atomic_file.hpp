@@ -15,6 +15,10 @@ namespace halewing::io {
 
 // Writes `path` atomically with `writer` streaming into the temporary file.
 // InputError(path) when the file cannot be created or written (bad --out, full disk, permissions).
+// create_directories under the interrupt clean-up's lock: use it for directories inside a staged
+// output, so that a writer still running after an interrupt cannot re-create what was removed.
+void create_output_directories(const std::filesystem::path& dir);
+
 void write_file_atomic(const std::filesystem::path& path,
                        const std::function<void(std::ostream&)>& writer);
 void write_text_atomic(const std::filesystem::path& path, const std::string& text);

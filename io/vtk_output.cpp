@@ -44,7 +44,7 @@ int vtk_type(fem::ElementType t, std::vector<int>& perm) {
 void write_modes_vtk(const std::filesystem::path& dir, const fem::Model& model, const modal::ModalResult& result) {
   const fem::Mesh& mesh = model.mesh;
   const fem::DofSystem& ds = result.system.dofs;
-  std::filesystem::create_directories(dir / "modes");
+  create_output_directories(dir / "modes");  // dir is a staged output
 
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();

@@ -380,7 +380,7 @@ TEST(Output, InterruptLeavesEarlierResultsIntact) {
   const fs::path dir = fresh_dir("interrupt");
   const fs::path model = fs::path(HALEWING_SOURCE_DIR) / "examples/strip/strip.toml";
   ASSERT_EQ(run_in(dir, "modes '" + model.string() + "' --out result").status, 0);
-  const std::string before = slurp(dir / "result/modes.json");
+  std::string before = slurp(dir / "result/modes.json");
   ASSERT_FALSE(before.empty());
   int interrupted = 0, finished = 0;
   for (int k = 0; k < 12; ++k) {
@@ -404,10 +404,20 @@ TEST(Output, InterruptLeavesEarlierResultsIntact) {
     const int status = WIFEXITED(w) ? WEXITSTATUS(w) : 128 + WTERMSIG(w);
     if (status == 0) {
       ++finished;
+      // A run that finished replaced the results (new timings): they are the earlier ones from now on.
+      before = slurp(dir / "result/modes.json");
     } else {
       EXPECT_EQ(status, 128 + sig);
       ++interrupted;
-      EXPECT_EQ(slurp(dir / "result/modes.json"), before) << "earlier results changed";
+      // Either the earlier results, byte for byte, or (a signal after the atomic commit, during the
+      // exit) this run's complete results: the same modes, only the timings differ. Never a mix.
+      const std::string now = slurp(dir / "result/modes.json");
+      if (now != before) {
+        const auto a = nlohmann::json::parse(now, nullptr, false), b = nlohmann::json::parse(before);
+        EXPECT_FALSE(a.is_discarded()) << "half-written results";
+        if (!a.is_discarded()) EXPECT_EQ(a["modes"], b["modes"]) << "earlier results changed";
+        before = now;
+      }
     }
     EXPECT_TRUE(fs::exists(dir / "result/modes.pvd"));
     for (const auto& f : fs::directory_iterator(dir))
