@@ -2,12 +2,17 @@
 // errors into the contract's exit statuses: 2 for bad input, 3 for internal failures, 128 + signal
 // number for SIGINT/SIGTERM/SIGHUP (after removing every staged output; earlier results stay intact).
 //
-// Signals are not handled in a signal handler: they are blocked in every thread (OpenMP and Gmsh
-// threads inherit the mask from main) and one thread waits for them with sigwait(). The clean-up then
-// runs as ordinary code, takes the output registry's lock (io/atomic_file.hpp) so that it cannot
-// interleave with a commit's renames, and ends the process with _exit.
+// Signals: a handler that only writes the signal number into a pipe (async-signal-safe), and one
+// thread that reads the pipe and runs the clean-up as ordinary code: it takes the output registry's
+// lock (io/atomic_file.hpp) so that it cannot interleave with a commit's renames, and ends the process
+// with _exit. Blocking the signals and sigwait() alone is not enough: threads started before main()
+// (OpenBLAS starts its pool when the library loads) do not inherit main's mask, and a signal the
+// kernel delivered to one of them took the default action and killed the process mid-write.
+#include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -118,18 +123,36 @@ sigset_t interrupt_signals() {
   return set;
 }
 
+int g_signal_pipe[2] = {-1, -1};
+
+extern "C" void forward_signal(int sig) {
+  const int saved = errno;
+  const unsigned char b = static_cast<unsigned char>(sig);
+  [[maybe_unused]] ssize_t n = ::write(g_signal_pipe[1], &b, 1);
+  errno = saved;
+}
+
 void start_signal_thread() {
-  static sigset_t set = interrupt_signals();
-  if (pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) return;  // then the default action stays
+  const sigset_t set = interrupt_signals();
+  if (::pipe2(g_signal_pipe, O_CLOEXEC) != 0) return;  // then the default action stays
   std::thread([] {
-    int sig = 0;
-    if (sigwait(&set, &sig) != 0) return;
+    unsigned char b = 0;
+    while (::read(g_signal_pipe[0], &b, 1) != 1)
+      if (errno != EINTR) return;
+    const int sig = b;
     io::remove_staged_outputs();
     const char* name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP";
     std::string s = std::string("halewing: interrupted by ") + name + "; no results were written\n";
     [[maybe_unused]] ssize_t n = ::write(STDERR_FILENO, s.data(), s.size());
     ::_exit(128 + sig);
   }).detach();
+  // SA_RESTART: system calls in the other threads go on; the clean-up thread ends the process.
+  struct sigaction sa{};
+  sa.sa_handler = forward_signal;
+  sigfillset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  for (int sig : {SIGINT, SIGTERM, SIGHUP})
+    if (sigismember(&set, sig)) sigaction(sig, &sa, nullptr);
 }
 
 // An exception that escapes a thread (an OpenMP region, a library callback) would call abort():

@@ -3,6 +3,7 @@
 
 #include <gmsh.h>
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -73,6 +74,12 @@ bool loads_in_child(const std::string& path) {
   const pid_t pid = fork();
   if (pid < 0) return true;  // cannot probe: read directly
   if (pid == 0) {
+    // The probe must not run halewing's interrupt handling (it would ask the parent's clean-up
+    // thread, through the inherited pipe, to end the run): interrupts end the child by default.
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction old{};
+      if (sigaction(sig, nullptr, &old) == 0 && old.sa_handler != SIG_IGN) signal(sig, SIG_DFL);
+    }
     try {
       gmsh::initialize(0, nullptr, false);
       gmsh::option::setNumber("General.Terminal", 0);

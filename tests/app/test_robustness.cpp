@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <fcntl.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -425,6 +426,50 @@ TEST(Output, InterruptLeavesEarlierResultsIntact) {
   }
   EXPECT_GT(interrupted, 0);  // else the delays were all too long to test anything
   std::cout << interrupted << " interrupted, " << finished << " finished\n";
+  fs::remove_all(dir);
+}
+
+// A signal the kernel delivers to a thread other than main (OpenBLAS starts its pool before main()
+// runs, so those threads never had main's signal mask) still runs the clean-up: exit 128 + signal,
+// no leftover. It once took the default action there and killed the process mid-write, leaving the
+// staged directory behind. Every thread but main gets the signal, so whichever runs it is tested.
+TEST(Output, SignalToAnyThreadRunsTheCleanUp) {
+  const fs::path dir = fresh_dir("thread_signal");
+  const fs::path model = fs::path(HALEWING_SOURCE_DIR) / "examples/strip/strip.toml";
+  int interrupted = 0;
+  for (int attempt = 0; attempt < 5 && interrupted == 0; ++attempt) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      if (chdir(dir.c_str()) != 0) _exit(99);
+      const int null = ::open("/dev/null", O_WRONLY);
+      dup2(null, 1);
+      dup2(null, 2);
+      execl(kBinary.c_str(), kBinary.c_str(), "modes", model.c_str(), "--out", "result", (char*)nullptr);
+      _exit(98);
+    }
+    // Wait until main() has started its clean-up thread (a second thread exists), then a little more.
+    const fs::path tasks = "/proc/" + std::to_string(pid) + "/task";
+    std::vector<pid_t> tids;
+    for (int i = 0; i < 2000 && tids.size() < 2; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      tids.clear();
+      std::error_code ec;
+      for (const auto& t : fs::directory_iterator(tasks, ec)) tids.push_back(pid_t(std::stol(t.path().filename())));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (pid_t tid : tids)
+      if (tid != pid) syscall(SYS_tgkill, pid, tid, SIGTERM);
+    int w = 0;
+    waitpid(pid, &w, 0);
+    if (WIFEXITED(w) && WEXITSTATUS(w) == 0) continue;  // finished first: try again
+    EXPECT_TRUE(WIFEXITED(w)) << "killed by signal " << (WIFSIGNALED(w) ? WTERMSIG(w) : 0) << ", not cleaned up";
+    if (WIFEXITED(w)) EXPECT_EQ(WEXITSTATUS(w), 128 + SIGTERM);
+    ++interrupted;
+    for (const auto& f : fs::directory_iterator(dir))
+      EXPECT_EQ(f.path().filename().string(), "result") << "left behind: " << f.path();
+  }
+  EXPECT_GT(interrupted, 0) << "every run finished before the signal";
   fs::remove_all(dir);
 }
 
