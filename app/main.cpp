@@ -2,14 +2,22 @@
 // errors into the contract's exit statuses: 2 for bad input, 3 for internal failures, 128 + signal
 // number for SIGINT/SIGTERM/SIGHUP (after removing every staged output; earlier results stay intact).
 //
-// Signals: a handler that only writes the signal number into a pipe (async-signal-safe), and one
-// thread that reads the pipe and runs the clean-up as ordinary code: it takes the output registry's
-// lock (io/atomic_file.hpp) so that it cannot interleave with a commit's renames, and ends the process
-// with _exit. Blocking the signals and sigwait() alone is not enough: threads started before main()
-// (OpenBLAS starts its pool when the library loads) do not inherit main's mask, and a signal the
-// kernel delivered to one of them took the default action and killed the process mid-write.
+// Signals are not handled in a signal handler: they are blocked in every thread (threads that main
+// starts inherit its mask), and one thread takes them with signalfd. The clean-up then runs as
+// ordinary code, takes the output registry's lock (io/atomic_file.hpp) so that it cannot interleave
+// with a commit's renames, and ends the process with _exit.
+//
+// Threads started before main() do not have that mask: OpenBLAS starts its pool while the library
+// loads. A signal the kernel delivered there took the default action and killed the process
+// mid-write (leaving the staged directory), and during CHOLMOD's METIS ordering METIS's own SIGTERM
+// handler longjmp'ed on the wrong thread (a segfault). So main restarts the OpenBLAS pool after
+// blocking the signals, and a handler that writes into a pipe (async-signal-safe) catches what still
+// reaches a thread of unknown origin.
+#include <dlfcn.h>
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
+#include <sys/signalfd.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -132,21 +140,42 @@ extern "C" void forward_signal(int sig) {
   errno = saved;
 }
 
-void start_signal_thread() {
-  const sigset_t set = interrupt_signals();
-  if (::pipe2(g_signal_pipe, O_CLOEXEC) != 0) return;  // then the default action stays
-  std::thread([] {
+// OpenBLAS's pool threads were started before main with no signal blocked: shut the pool down (it
+// restarts on the next threaded BLAS call, from a thread with main's mask). Absent with another BLAS.
+void restart_blas_threads() {
+  using Shutdown = int (*)();
+  if (auto f = reinterpret_cast<Shutdown>(::dlsym(RTLD_DEFAULT, "blas_thread_shutdown_"))) f();
+}
+
+// The clean-up thread: waits for a blocked signal (signalfd) or one a stray thread caught (pipe).
+[[noreturn]] void wait_and_clean_up(int sfd) {
+  int sig = 0;
+  for (;;) {
+    pollfd fds[2] = {{sfd, POLLIN, 0}, {g_signal_pipe[0], POLLIN, 0}};
+    if (::poll(fds, 2, -1) < 0) continue;  // EINTR
+    signalfd_siginfo si{};
     unsigned char b = 0;
-    while (::read(g_signal_pipe[0], &b, 1) != 1)
-      if (errno != EINTR) return;
-    const int sig = b;
-    io::remove_staged_outputs();
-    const char* name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP";
-    std::string s = std::string("halewing: interrupted by ") + name + "; no results were written\n";
-    [[maybe_unused]] ssize_t n = ::write(STDERR_FILENO, s.data(), s.size());
-    ::_exit(128 + sig);
-  }).detach();
-  // SA_RESTART: system calls in the other threads go on; the clean-up thread ends the process.
+    if ((fds[0].revents & POLLIN) && ::read(sfd, &si, sizeof si) == ssize_t(sizeof si)) sig = int(si.ssi_signo);
+    else if ((fds[1].revents & POLLIN) && ::read(g_signal_pipe[0], &b, 1) == 1) sig = b;
+    if (sig != 0) break;
+  }
+  io::remove_staged_outputs();
+  const char* name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP";
+  std::string s = std::string("halewing: interrupted by ") + name + "; no results were written\n";
+  [[maybe_unused]] ssize_t n = ::write(STDERR_FILENO, s.data(), s.size());
+  ::_exit(128 + sig);
+}
+
+void start_signal_thread() {
+  static sigset_t set = interrupt_signals();
+  if (pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) return;  // then the default action stays
+  restart_blas_threads();
+  const int sfd = ::signalfd(-1, &set, SFD_CLOEXEC);
+  if (sfd < 0 || ::pipe2(g_signal_pipe, O_CLOEXEC) != 0) {
+    pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+    return;
+  }
+  std::thread(wait_and_clean_up, sfd).detach();
   struct sigaction sa{};
   sa.sa_handler = forward_signal;
   sigfillset(&sa.sa_mask);

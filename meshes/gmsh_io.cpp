@@ -74,12 +74,16 @@ bool loads_in_child(const std::string& path) {
   const pid_t pid = fork();
   if (pid < 0) return true;  // cannot probe: read directly
   if (pid == 0) {
-    // The probe must not run halewing's interrupt handling (it would ask the parent's clean-up
-    // thread, through the inherited pipe, to end the run): interrupts end the child by default.
+    // The probe has no clean-up thread (fork copies one thread) and must not write into the parent's
+    // signal pipe: interrupts end the child by their default action.
+    sigset_t set;
+    sigemptyset(&set);
     for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
       struct sigaction old{};
       if (sigaction(sig, nullptr, &old) == 0 && old.sa_handler != SIG_IGN) signal(sig, SIG_DFL);
+      sigaddset(&set, sig);
     }
+    sigprocmask(SIG_UNBLOCK, &set, nullptr);
     try {
       gmsh::initialize(0, nullptr, false);
       gmsh::option::setNumber("General.Terminal", 0);

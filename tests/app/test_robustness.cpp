@@ -14,9 +14,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -429,14 +431,22 @@ TEST(Output, InterruptLeavesEarlierResultsIntact) {
   fs::remove_all(dir);
 }
 
-// A signal the kernel delivers to a thread other than main (OpenBLAS starts its pool before main()
-// runs, so those threads never had main's signal mask) still runs the clean-up: exit 128 + signal,
-// no leftover. It once took the default action there and killed the process mid-write, leaving the
-// staged directory behind. Every thread but main gets the signal, so whichever runs it is tested.
-TEST(Output, SignalToAnyThreadRunsTheCleanUp) {
-  const fs::path dir = fresh_dir("thread_signal");
+// Every thread of a running halewing blocks SIGINT, SIGTERM and SIGHUP, so that only the clean-up
+// thread (signalfd) ever takes them. OpenBLAS starts its pool before main() runs, with nothing
+// blocked: a signal the kernel gave one of those threads once killed the process mid-write and left
+// the staged directory, and one during the METIS ordering ran METIS's own handler there (segfault).
+// The masks are read from /proc during the solve, then a SIGTERM must end the run cleanly.
+TEST(Output, EveryThreadBlocksTheInterruptSignals) {
+  const fs::path dir = fresh_dir("thread_masks");
   const fs::path model = fs::path(HALEWING_SOURCE_DIR) / "examples/strip/strip.toml";
-  int interrupted = 0;
+  const unsigned long long wanted = (1ull << (SIGINT - 1)) | (1ull << (SIGTERM - 1)) | (1ull << (SIGHUP - 1));
+  auto field = [](const std::string& status_file, const char* key) -> std::optional<unsigned long long> {
+    std::ifstream st(status_file);
+    for (std::string line; std::getline(st, line);)
+      if (line.rfind(key, 0) == 0) return std::stoull(line.substr(std::strlen(key)), nullptr, 16);
+    return std::nullopt;
+  };
+  int interrupted = 0, looked = 0;
   for (int attempt = 0; attempt < 5 && interrupted == 0; ++attempt) {
     const pid_t pid = fork();
     ASSERT_GE(pid, 0);
@@ -448,18 +458,26 @@ TEST(Output, SignalToAnyThreadRunsTheCleanUp) {
       execl(kBinary.c_str(), kBinary.c_str(), "modes", model.c_str(), "--out", "result", (char*)nullptr);
       _exit(98);
     }
-    // Wait until main() has started its clean-up thread (a second thread exists), then a little more.
-    const fs::path tasks = "/proc/" + std::to_string(pid) + "/task";
-    std::vector<pid_t> tids;
-    for (int i = 0; i < 2000 && tids.size() < 2; ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      tids.clear();
-      std::error_code ec;
-      for (const auto& t : fs::directory_iterator(tasks, ec)) tids.push_back(pid_t(std::stol(t.path().filename())));
+    // Until main() has set up its signal handling (SigCgt has SIGTERM) the default action applies,
+    // as documented, and nothing is written: look only afterwards, a few times during the run.
+    const std::string proc = "/proc/" + std::to_string(pid);
+    bool ready = false;
+    for (int i = 0; i < 20000 && !ready; ++i) {
+      const auto cgt = field(proc + "/status", "SigCgt:");
+      ready = cgt && (*cgt >> (SIGTERM - 1)) & 1u;
+      if (!ready) std::this_thread::sleep_for(std::chrono::microseconds(50));
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    for (pid_t tid : tids)
-      if (tid != pid) syscall(SYS_tgkill, pid, tid, SIGTERM);
+    for (int look = 0; ready && look < 4; ++look) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      std::error_code ec;
+      for (const auto& t : fs::directory_iterator(proc + "/task", ec)) {
+        const auto blk = field((t.path() / "status").string(), "SigBlk:");
+        if (!blk) continue;  // the thread ended meanwhile
+        ++looked;
+        EXPECT_EQ(*blk & wanted, wanted) << "thread " << t.path().filename() << " does not block the interrupt signals";
+      }
+    }
+    kill(pid, SIGTERM);
     int w = 0;
     waitpid(pid, &w, 0);
     if (WIFEXITED(w) && WEXITSTATUS(w) == 0) continue;  // finished first: try again
@@ -469,6 +487,7 @@ TEST(Output, SignalToAnyThreadRunsTheCleanUp) {
     for (const auto& f : fs::directory_iterator(dir))
       EXPECT_EQ(f.path().filename().string(), "result") << "left behind: " << f.path();
   }
+  EXPECT_GT(looked, 1) << "no thread was seen";
   EXPECT_GT(interrupted, 0) << "every run finished before the signal";
   fs::remove_all(dir);
 }
