@@ -1,6 +1,8 @@
 #include "modal/eigensolver.hpp"
 
 #include <cholmod.h>
+
+#include <limits>
 #include <Eigen/Dense>
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/SymGEigsShiftSolver.h>
@@ -122,7 +124,14 @@ class CholmodShiftInvert {
     cholmod_free_dense(&X, &c_);
     applications += k;
   }
-  void perform_op(const double* x_in, double* y_out) const { solve_block(x_in, y_out, 1); }
+  // What Lanczos sees: scale (K - sigma M)^{-1}, with `scale` set so that its largest eigenvalue is
+  // about 1 (see solve_lowest_modes); solve() below stays unscaled.
+  void perform_op(const double* x_in, double* y_out) const {
+    solve_block(x_in, y_out, 1);
+    if (scale != 1.0)
+      for (Eigen::Index i = 0; i < rows(); ++i) y_out[i] *= scale;
+  }
+  double scale = 1.0;
   Eigen::MatrixXd solve(const Eigen::MatrixXd& X) const {
     Eigen::MatrixXd Y(X.rows(), X.cols());
     solve_block(X.data(), Y.data(), int(X.cols()));
@@ -220,6 +229,12 @@ void finish(const SpMat& K, const SpMat& M, double sigma, EigenResult& r,
     // x^T (K - sigma M) x = lambda - sigma for a mass-normalised x.
     r.residuals(k) = std::sqrt(std::abs(R.col(k).dot(Y.col(k))) / std::abs(lam(k) - sigma));
   }
+  const SpMat Kabs = K.cwiseAbs();
+  const Eigen::MatrixXd Xabs = X.cwiseAbs();
+  const Eigen::MatrixXd KXabs = Kabs.selfadjointView<Eigen::Lower>() * Xabs;
+  r.roundoff_levels.resize(n);
+  for (int k = 0; k < n; ++k)
+    r.roundoff_levels(k) = std::numeric_limits<double>::epsilon() * Xabs.col(k).dot(KXabs.col(k));
   r.orthogonality_error = (X.transpose() * MX - Eigen::MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff();
   r.eigenvalues = lam;
   r.vectors = std::move(X);
@@ -290,8 +305,46 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
       op, bop, nev, ncv, s.sigma);
   r.factorization_seconds = op.factor_seconds;
   const auto t0 = Clock::now();
+  // Spectra counts a Ritz value nu = 1/(lambda - sigma) converged when its residual is below
+  // tolerance * max(|nu|, eps^(2/3)): an absolute floor of 3.7e-11 once |nu| is that small, i.e. for
+  // eigenvalues above ~1e10 rad^2/s^2 (16 kHz with the 1 Hz default shift, or a model in other
+  // time units), where the elastic modes then came out with residuals of 2e-5 to 3e-4. Lanczos runs
+  // on the operator scaled so that its largest eigenvalue is about 1; two steps of inverse iteration
+  // from a fixed vector estimate that eigenvalue (Rayleigh quotient, a lower bound).
+  double nu = 0;
+  {
+    Eigen::VectorXd x = Eigen::VectorXd::Ones(n);
+    for (int it = 0; it < 2; ++it) {
+      const Eigen::VectorXd Mx = M.selfadjointView<Eigen::Lower>() * x;
+      const Eigen::VectorXd y = op.solve(Mx);
+      nu = Mx.dot(y) / x.dot(Mx);
+      x = y / y.norm();
+    }
+    if (std::isfinite(nu) && nu > 0) op.scale = 1.0 / nu;
+  }
+  // A shift far below the lowest eigenvalues squeezes every wanted nu into 1/|sigma| (|sigma| nu -> 1)
+  // and Lanczos cannot separate them: at shift_hz = 1e5 on a 20 x 2 strip they differ by ~3e-7 of
+  // their size, and the default 1000 restarts took 60 s on the S bench wing and would take tens of
+  // minutes on a large one. Models that converge need 1 to 5 restarts (every solve in the suite); so
+  // after 100 without convergence, a shift that dominates (|sigma| nu > 0.5) is reported at once.
+  // Free models also have |sigma| nu = 1 (rigid modes at lambda = 0) but converge in a few restarts.
+  const int first_budget = std::min(s.max_iterations, 100);
   eigs.init();
-  const int nconv = int(eigs.compute(Spectra::SortRule::LargestMagn, s.max_iterations, s.tolerance));
+  int nconv = int(eigs.compute(Spectra::SortRule::LargestMagn, first_budget, s.tolerance));
+  const bool converged_first = eigs.info() == Spectra::CompInfo::Successful && nconv >= nev;
+  if (!converged_first && std::abs(s.sigma) * nu > 0.5) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "Lanczos did not converge: %d of %d modes after %d restarts; the shift (sigma = %.3g, "
+                  "shift_hz = %.3g) dominates the lowest eigenvalues: choose shift_hz near or below the "
+                  "lowest frequency of interest",
+                  nconv, nev, int(eigs.num_iterations()), s.sigma, std::sqrt(std::abs(s.sigma)) / (2 * M_PI));
+    throw SolverError(buf);
+  }
+  if (!converged_first && s.max_iterations > first_budget) {
+    eigs.init();
+    nconv = int(eigs.compute(Spectra::SortRule::LargestMagn, s.max_iterations, s.tolerance));
+  }
   if (eigs.info() != Spectra::CompInfo::Successful || nconv < nev)
     throw SolverError("Lanczos did not converge: " + std::to_string(nconv) + " of " + std::to_string(nev) +
                       " modes after " + std::to_string(eigs.num_iterations()) + " restarts");
@@ -313,7 +366,8 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
     r.vectors = Y * ritz.eigenvectors();
   }
   if (s.refinement_steps == 0) {  // Spectra returns descending eigenvalues: sort before truncating
-    Eigen::VectorXd lam = eigs.eigenvalues();
+    // Spectra's lambda = sigma + 1/nu' of the scaled operator: lambda - sigma is scale times that.
+    Eigen::VectorXd lam = (s.sigma + op.scale * (eigs.eigenvalues().array() - s.sigma)).matrix();
     std::vector<int> order(lam.size());
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](int a, int b) { return lam(a) < lam(b); });
@@ -337,13 +391,13 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
   // the spectrum every 1/(lambda - sigma) is close to -1/sigma and Lanczos "converges" on wrong
   // vectors (shift_hz = 1e6 on the strip: 170 kHz for 5.11 Hz, residuals 0.05-0.08). A correct solve
   // is at 1e-7 or below (the thin-shell floor, see above); sqrt(tolerance) is 100 times that.
-  // Rigid-body modes (below 0.01 Hz, or |lambda| < 1e-6 |sigma|) are exempt: their residual is
-  // round-off of K x relative to the small |lambda - sigma| (a free-free strip's rigid modes show
-  // 3e-5), not an error. The wrong pairs of a huge shift are far above that (2e10 at sigma -4e13).
+  // Rigid-body modes (is_zero_eigenvalue) are exempt: their residual is round-off of K x relative to
+  // a small |lambda - sigma| (a free-free strip's rigid modes show up to 3e-5), not an error. The
+  // wrong pairs of a huge shift are far from zero (2e10 at sigma -4e13). The check once exempted
+  // modes below 0.01 Hz: the strip's rigid modes reached 0.0094 Hz and failed it now and then.
   const double limit = std::max(1e-5, std::sqrt(s.tolerance));
-  const double rigid = std::max(std::pow(2 * M_PI * 1e-2, 2), 1e-6 * std::abs(s.sigma));
   for (int k = 0; k < int(r.residuals.size()); ++k)
-    if (std::abs(r.eigenvalues(k)) >= rigid && !(r.residuals(k) <= limit)) {
+    if (!is_zero_eigenvalue(r.eigenvalues(k), r.roundoff_levels(k), s.sigma) && !(r.residuals(k) <= limit)) {
       char buf[200];
       std::snprintf(buf, sizeof buf,
                     "mode %d is not an eigenpair of the model (relative residual %.2g > %.2g): the Lanczos "

@@ -4,6 +4,8 @@
 // K - sigma M. A negative shift sigma keeps K - sigma M positive definite also for unconstrained
 // (free-free) models, whose rigid-body modes then come out as eigenvalues near zero.
 // Both matrices hold only their lower triangle (as fem::assemble produces them).
+#include <cmath>
+#include <algorithm>
 #include <Eigen/Sparse>
 
 namespace halewing::modal {
@@ -30,12 +32,24 @@ struct EigenResult {
   // the Euclidean residual, which for thin shells is eps * (membrane / bending stiffness) ~ 1e-6.
   Eigen::VectorXd residuals;
   Eigen::VectorXd euclidean_residuals;  // ||r|| / max(||K x||, |sigma| ||M x||), for reference
+  // Round-off level of each eigenvalue: eps |x|^T |K| |x| for the mass-normalised x, the error with
+  // which x^T K x is summed. A rigid-body mode's eigenvalue is that cancellation and nothing else,
+  // so |lambda| below a few times this level means "zero" in any units and at any mesh size.
+  Eigen::VectorXd roundoff_levels;
   double orthogonality_error = 0.0;  // max |X^T M X - I|
   int iterations = 0;
   int operator_applications = 0;
   double factorization_seconds = 0.0;
   double eigensolve_seconds = 0.0;
 };
+
+// A rigid-body (zero) eigenvalue: |lambda| within 10 times its round-off level, or within the Lanczos
+// accuracy relative to the shift (1e-6 |sigma|). Scale-free: no unit or mesh size enters. On the
+// free-free steel strip the six rigid modes sit at 0.03-0.23 of their level and the first elastic
+// mode at 8.7e6 of it; on the clamped wing the first mode is at 6.5e4.
+inline bool is_zero_eigenvalue(double lambda, double roundoff_level, double sigma) {
+  return std::abs(lambda) < std::max(10 * roundoff_level, 1e-6 * std::abs(sigma));
+}
 
 // Throws SolverError when K - sigma M cannot be factorized (singular model: a mechanism with no
 // mass, or a DOF with neither stiffness nor mass) or when Lanczos does not converge.

@@ -143,15 +143,18 @@ std::vector<ModeIdentity> identify_modes(const fem::Mesh& mesh, const ModalResul
   const bool clamped = std::any_of(ds.fixed.begin(), ds.fixed.end(), [](unsigned char f) { return f != 0; });
   double fmax = 0;
   for (double f : result.frequencies_hz) fmax = std::max(fmax, f);
-  // Rigid-body eigenvalues come out at round-off level, |lambda| ~ eps ||K||/||M||, far below any
-  // elastic one; only free models can have them.
-  const double rigid_hz = clamped ? 0.0 : std::max(1e-2, 1e-4 * fmax);
+  // Rigid-body eigenvalues come out at round-off level, far below any elastic one; only free models
+  // can have them. The solver marks them (is_zero_eigenvalue); a result built without that mark
+  // falls back to frequency: below 1e-2 Hz or 1e-4 of the highest computed frequency.
+  const double rigid_hz = std::max(1e-2, 1e-4 * fmax);
+  const bool marked = result.rigid_body.size() == result.frequencies_hz.size();
   std::vector<ModeIdentity> out;
   for (int k = 0; k < int(result.frequencies_hz.size()); ++k) {
     ModeIdentity id;
     id.shape = spanwise_shape(X, result.system.node_mass, result.shapes.col(k), 40, &result.system.node_rotary_x);
     id.fractions = id.shape.fractions;
-    id.label = label_mode(id.shape, result.frequencies_hz[k], rigid_hz, 0.5, clamped);
+    const bool rigid = !clamped && (marked ? bool(result.rigid_body[k]) : result.frequencies_hz[k] < rigid_hz);
+    id.label = rigid ? "R" : label_mode(id.shape, result.frequencies_hz[k], 0.0, 0.5, clamped);
     out.push_back(std::move(id));
   }
   return out;

@@ -73,8 +73,9 @@ struct ModeIdentity {
 };
 
 // Every mode of a modal result, with the mesh nodes and reference nodes (point masses) included.
-// A model without fixed DOFs is free: its rigid-body modes (frequency below 1e-2 Hz or below 1e-4 of
-// the highest computed frequency) are "R" and the free-free order convention applies.
+// A model without fixed DOFs is free: its rigid-body modes (ModalResult::rigid_body, eigenvalue zero at
+// its round-off level; without that mark, frequency below 1e-2 Hz or below 1e-4 of the highest
+// computed frequency) are "R" and the free-free order convention applies.
 std::vector<ModeIdentity> identify_modes(const fem::Mesh& mesh, const ModalResult& result);
 
 // Node coordinates (3 x num_nodes) of a result: mesh nodes, then reference nodes.

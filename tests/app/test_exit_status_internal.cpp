@@ -154,15 +154,21 @@ TEST(ExitStatusInternal, EarlierResultStaysIntact) {
   fs::remove_all(dir);
 }
 
-// A shift far above the spectrum: Lanczos "converges" on vectors that are not eigenpairs of the model
-// (before the residual check this exited 0 with 23.6 kHz for the strip's 8.21 Hz, residuals 0.05-0.08).
-// It must be an internal failure with no output, not a wrong result.
-TEST(ExitStatusInternal, WrongLanczosResultIsCaughtByTheResidualCheck) {
-  const fs::path dir = fresh_dir("wrongmodes");
-  write_strip_mesh(dir / "strip.msh", 20, 2);
-  const RunResult r = run_modes(dir, "shift_hz = 1e6\n");
-  expect_internal_failure(r);
-  EXPECT_NE(r.err.find("not an eigenpair"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(dir / "result")) << "output directory left behind";
-  fs::remove_all(dir);
+// A shift far above the spectrum (in magnitude): once Lanczos "converged" on vectors that are not
+// eigenpairs of the model (23.6 kHz for the strip's 8.21 Hz, residuals 0.05-0.08: Spectra's absolute
+// convergence floor), then the residual check caught it. Lanczos now runs on the scaled operator,
+// which cannot converge falsely; the run must fail quickly (first budget of 100 restarts, not 1000)
+// with a message that names the shift, exit 3 and no output, at 1e5 Hz (wanted Ritz values ~3e-7
+// apart) and 1e6 Hz alike.
+TEST(ExitStatusInternal, ShiftThatDominatesTheSpectrumIsNamed) {
+  for (const char* shift : {"shift_hz = 1e5\n", "shift_hz = 1e6\n"}) {
+    const fs::path dir = fresh_dir("wrongmodes");
+    write_strip_mesh(dir / "strip.msh", 20, 2);
+    const RunResult r = run_modes(dir, shift);
+    expect_internal_failure(r);
+    EXPECT_NE(r.err.find("after 101 restarts; the shift (sigma = "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("dominates the lowest eigenvalues"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "result")) << "output directory left behind";
+    fs::remove_all(dir);
+  }
 }

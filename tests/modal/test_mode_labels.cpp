@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fem/model.hpp"
+#include "modal/eigensolver.hpp"
 #include "modal/modal_analysis.hpp"
 #include "modal/mode_labels.hpp"
 
@@ -102,6 +103,40 @@ TEST(ModeLabels, FreeFreeStripHasRigidModesAndFreeFreeOrders) {
   for (int k = 0; k < 8; ++k) {
     EXPECT_EQ(l.ids[6 + k].label, theory[k].second) << "mode " << 7 + k << " at " << l.result.frequencies_hz[6 + k];
     EXPECT_NEAR(l.result.frequencies_hz[6 + k] / theory[k].first, 1.0, 0.02) << theory[k].second;
+  }
+}
+
+// Nothing in the eigensolver depends on the size of the numbers: K and M of the free-free strip
+// rescaled (K by a, M by b: every eigenvalue by a/b, as in other time units or for a much stiffer
+// structure) give the same six rigid modes, the elastic eigenvalues times a/b to 1e-8, and no
+// residual-check failure. Two absolute scales broke this at a/b = 1e9: the old rigid-mode rule
+// (exempt below 0.01 Hz) took the 3e6 rad^2/s^2 rigid eigenvalues for elastic ones, and Spectra's
+// convergence floor (|nu| >= eps^(2/3)) left mode 8 with residuals 2e-5 to 3e-4. The six stay at
+// most 0.25 of their round-off level on this strip and the elastic ones millions of times above it,
+// so 10 x the level is far from both.
+TEST(ModeLabels, RigidModesAreZeroInAnyUnits) {
+  const fem::Model model = plate_model(plate_mesh(60, 4, kL, kB), kSteel, kT, false, 8);
+  const modal::ModalResult ref = modal::run_modal(model);
+  ASSERT_EQ(ref.rigid_body.size(), 8u);
+  for (int k = 0; k < 8; ++k) EXPECT_EQ(bool(ref.rigid_body[k]), k < 6) << "mode " << k + 1;
+  for (const auto& [a, b] : {std::pair{1e9, 1.0}, std::pair{1.0, 1e-9}, std::pair{1e3, 1e3}, std::pair{1e-6, 1e3}, std::pair{1e6, 1e-3}}) {
+    modal::EigenSettings s;
+    s.modes = 8;
+    s.sigma *= a / b;
+    const Eigen::SparseMatrix<double> K = a * ref.system.K, M = b * ref.system.M;
+    modal::EigenResult r;
+    try {
+      r = modal::solve_lowest_modes(K, M, s);
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "a = " << a << ", b = " << b << ": " << e.what();
+      continue;
+    }
+    for (int k = 0; k < 8; ++k) {
+      const bool zero = modal::is_zero_eigenvalue(r.eigenvalues(k), r.roundoff_levels(k), s.sigma);
+      EXPECT_EQ(zero, k < 6) << "mode " << k + 1 << ", a = " << a << ", b = " << b;
+      if (k < 6) EXPECT_LT(std::abs(r.eigenvalues(k)), r.roundoff_levels(k)) << "mode " << k + 1;
+      else EXPECT_NEAR(r.eigenvalues(k) / (ref.eigenvalues[k] * a / b), 1.0, 1e-8) << "mode " << k + 1;
+    }
   }
 }
 
