@@ -18,6 +18,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/blas_threads.hpp"
 #include "app/command.hpp"
 #include "io/atomic_file.hpp"
 #include "io/model_input.hpp"
@@ -308,6 +309,8 @@ int run_sweep(const SweepArgs& a) {
   std::cerr << "halewing sweep: " << res.name << ": " << total << " points, " << workers << " parallel solves x "
             << omp_threads << " threads\n";
   progress(0, 0, total);
+  // The BLAS inside each factorization gets the same share (OpenBLAS's setting is process-wide).
+  if (workers > 1) app::set_blas_threads(omp_threads);
   auto work = [&] {
     omp_set_num_threads(omp_threads);
     for (int i; (i = next++) < total;) {

@@ -13,7 +13,6 @@
 // handler longjmp'ed on the wrong thread (a segfault). So main restarts the OpenBLAS pool after
 // blocking the signals, and a handler that writes into a pipe (async-signal-safe) catches what still
 // reaches a thread of unknown origin.
-#include <dlfcn.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -36,6 +35,7 @@
 #include <streambuf>
 #include <thread>
 
+#include "app/blas_threads.hpp"
 #include "app/command.hpp"
 #include "fem/errors.hpp"
 #include "io/atomic_file.hpp"
@@ -140,13 +140,6 @@ extern "C" void forward_signal(int sig) {
   errno = saved;
 }
 
-// OpenBLAS's pool threads were started before main with no signal blocked: shut the pool down (it
-// restarts on the next threaded BLAS call, from a thread with main's mask). Absent with another BLAS.
-void restart_blas_threads() {
-  using Shutdown = int (*)();
-  if (auto f = reinterpret_cast<Shutdown>(::dlsym(RTLD_DEFAULT, "blas_thread_shutdown_"))) f();
-}
-
 // The clean-up thread: waits for a blocked signal (signalfd) or one a stray thread caught (pipe).
 [[noreturn]] void wait_and_clean_up(int sfd) {
   int sig = 0;
@@ -169,7 +162,7 @@ void restart_blas_threads() {
 void start_signal_thread() {
   static sigset_t set = interrupt_signals();
   if (pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) return;  // then the default action stays
-  restart_blas_threads();
+  restart_blas_thread_pool();
   const int sfd = ::signalfd(-1, &set, SFD_CLOEXEC);
   if (sfd < 0 || ::pipe2(g_signal_pipe, O_CLOEXEC) != 0) {
     pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
