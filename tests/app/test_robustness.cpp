@@ -376,6 +376,26 @@ TEST(Output, OutIsAForeignDirectory) {
   fs::remove_all(dir);
 }
 
+// `halewing modes MODEL --out result` started in DIR, output to /dev/null; the child's pid (< 0: fork failed).
+pid_t start_modes(const fs::path& dir, const fs::path& model) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (chdir(dir.c_str()) != 0) _exit(99);
+    const int null = ::open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    execl(kBinary.c_str(), kBinary.c_str(), "modes", model.c_str(), "--out", "result", (char*)nullptr);
+    _exit(98);
+  }
+  return pid;
+}
+
+// Nothing but the results directory in DIR: no staged directory or temporary left behind.
+void expect_only_result(const fs::path& dir) {
+  for (const auto& f : fs::directory_iterator(dir))
+    EXPECT_EQ(f.path().filename().string(), "result") << "left behind: " << f.path();
+}
+
 // SIGINT or SIGTERM at any moment: either the run finished (exit 0, complete new results) or it
 // exits 128 + signal with the earlier results untouched and no temporary left. The signal is sent
 // at increasing delays so that some land in the solve and some in the writing.
@@ -388,16 +408,8 @@ TEST(Output, InterruptLeavesEarlierResultsIntact) {
   int interrupted = 0, finished = 0;
   for (int k = 0; k < 12; ++k) {
     const int sig = k % 2 ? SIGTERM : SIGINT;
-    const pid_t pid = fork();
+    const pid_t pid = start_modes(dir, model);
     ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      if (chdir(dir.c_str()) != 0) _exit(99);
-      const int null = ::open("/dev/null", O_WRONLY);
-      dup2(null, 1);
-      dup2(null, 2);
-      execl(kBinary.c_str(), kBinary.c_str(), "modes", model.c_str(), "--out", "result", (char*)nullptr);
-      _exit(98);
-    }
     std::this_thread::sleep_for(std::chrono::microseconds(long(2000 * std::pow(1.8, k))));  // 2 ms to 1.3 s
     kill(pid, sig);
     int w = 0;
@@ -423,8 +435,7 @@ TEST(Output, InterruptLeavesEarlierResultsIntact) {
       }
     }
     EXPECT_TRUE(fs::exists(dir / "result/modes.pvd"));
-    for (const auto& f : fs::directory_iterator(dir))
-      EXPECT_EQ(f.path().filename().string(), "result") << "left behind: " << f.path();
+    expect_only_result(dir);
   }
   EXPECT_GT(interrupted, 0);  // else the delays were all too long to test anything
   std::cout << interrupted << " interrupted, " << finished << " finished\n";
@@ -448,16 +459,8 @@ TEST(Output, EveryThreadBlocksTheInterruptSignals) {
   };
   int interrupted = 0, looked = 0;
   for (int attempt = 0; attempt < 5 && interrupted == 0; ++attempt) {
-    const pid_t pid = fork();
+    const pid_t pid = start_modes(dir, model);
     ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      if (chdir(dir.c_str()) != 0) _exit(99);
-      const int null = ::open("/dev/null", O_WRONLY);
-      dup2(null, 1);
-      dup2(null, 2);
-      execl(kBinary.c_str(), kBinary.c_str(), "modes", model.c_str(), "--out", "result", (char*)nullptr);
-      _exit(98);
-    }
     // Until main() has set up its signal handling (SigCgt has SIGTERM) the default action applies,
     // as documented, and nothing is written: look only afterwards, a few times during the run.
     const std::string proc = "/proc/" + std::to_string(pid);
@@ -484,8 +487,7 @@ TEST(Output, EveryThreadBlocksTheInterruptSignals) {
     EXPECT_TRUE(WIFEXITED(w)) << "killed by signal " << (WIFSIGNALED(w) ? WTERMSIG(w) : 0) << ", not cleaned up";
     if (WIFEXITED(w)) EXPECT_EQ(WEXITSTATUS(w), 128 + SIGTERM);
     ++interrupted;
-    for (const auto& f : fs::directory_iterator(dir))
-      EXPECT_EQ(f.path().filename().string(), "result") << "left behind: " << f.path();
+    expect_only_result(dir);
   }
   EXPECT_GT(looked, 1) << "no thread was seen";
   EXPECT_GT(interrupted, 0) << "every run finished before the signal";
