@@ -25,6 +25,8 @@ nlohmann::json modes_json(const fem::Model& model, const modal::ModalResult& r,
                      {"generalized_mass", 1.0},
                      {"energy_fraction",
                       {{"flap", f.flap}, {"lag", f.lag}, {"torsion", f.torsion}, {"axial", f.axial}, {"other", f.other}}},
+                     {"eigenvalue", r.eigenvalues[k]},
+                     {"eigenvalue_roundoff", r.roundoff_levels[k]},
                      {"relative_residual", r.residuals[k]}, {"euclidean_residual", r.euclidean_residuals[k]}});
   }
   j["modes"] = modes;

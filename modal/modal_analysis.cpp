@@ -26,6 +26,7 @@ ModalResult run_modal(const fem::Model& model, int modes) {
     r.frequencies_hz.push_back(std::sqrt(std::max(e.eigenvalues(k), 0.0)) / (2 * std::numbers::pi));
     r.residuals.push_back(e.residuals(k));
     r.euclidean_residuals.push_back(e.euclidean_residuals(k));
+    r.roundoff_levels.push_back(e.roundoff_levels(k));
     r.rigid_body.push_back(is_zero_eigenvalue(e.eigenvalues(k), e.roundoff_levels(k), s.sigma));
   }
   r.shapes = r.system.dofs.T * e.vectors;

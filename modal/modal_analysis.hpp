@@ -16,6 +16,7 @@ struct ModalResult {
   Eigen::MatrixXd reduced_shapes;      // the same in the reduced DOFs
   std::vector<double> residuals;       // energy-norm relative residual of each mode (see EigenResult)
   std::vector<double> euclidean_residuals;  // ||K x - lambda M x|| / ||K x||
+  std::vector<double> roundoff_levels;  // of each eigenvalue: eps |x|^T |K| |x| (see EigenResult)
   std::vector<bool> rigid_body;         // eigenvalue zero at its round-off level (is_zero_eigenvalue)
   double orthogonality_error = 0.0;
   fem::AssembledSystem system;         // K, M, DOF map and T of the solve

@@ -309,9 +309,18 @@ TEST(GoodInput, UnusedNodesAreIgnored) {
 TEST(GoodInput, FreeFreeModelGivesSixRigidBodyModes) {
   std::string t = with("[[fix]]\ngroup = \"root\"\ndofs = \"all\"\n", "");
   t = replace(t, "modes = 4", "modes = 8");
-  const auto f = frequencies(run_good(t, "good.msh", "free"));
+  const nlohmann::json j = run_good(t, "good.msh", "free");
+  const auto f = frequencies(j);
   ASSERT_EQ(f.size(), 8u);
   for (int k = 0; k < 6; ++k) EXPECT_LT(std::abs(f[k]), 1e-2) << "mode " << k + 1;
+  // Rigid in modes.json: label R, |lambda| within 10 times its round-off; the elastic modes far above.
+  for (int k = 0; k < 8; ++k) {
+    const auto& m = j["modes"][k];
+    const double lam = m["eigenvalue"], level = m["eigenvalue_roundoff"];
+    EXPECT_EQ(m["label"] == "R", k < 6) << "mode " << k + 1;
+    if (k < 6) EXPECT_LT(std::abs(lam), 10 * level) << "mode " << k + 1;
+    else EXPECT_GT(lam, 1e3 * level) << "mode " << k + 1;
+  }
   // First free-free bending of a 1 m steel strip 10 mm thick in its weak direction: beam theory
   // f = 22.37 / (2 pi L^2) sqrt(EI / rho A) = 51.9 Hz; 4 quad4 elements are far from converged,
   // so only check that it is clearly elastic.
