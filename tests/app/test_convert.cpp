@@ -217,11 +217,20 @@ namespace {
 // strip is slender, L/t = 355) within the hex20 mesh error of the isotropic strip (+0.4 %, docs).
 TEST(Convert, OrthotropicStripAgreesWithCalculix) {
   if (run("command -v ccx > /dev/null 2>&1") != 0) GTEST_SKIP() << "ccx is not on PATH";
-  if (run("command -v gmsh > /dev/null 2>&1") != 0) GTEST_SKIP() << "gmsh is not on PATH";
   const fs::path dir = temp_dir();
-  ASSERT_EQ(run("gmsh " HALEWING_SOURCE_DIR "/bench/strip_solid.geo -3 -order 2 -setnumber nx 40 -setnumber ny 4 "
-                "-setnumber nz 1 -format msh41 -o " + (dir / "s.msh").string() + " > /dev/null 2>&1"),
-            0);
+  {
+    // The bench's .geo through the Gmsh SDK (the gmsh command is not a dependency): a wrapper sets
+    // the divisions that the command line's -setnumber would, then includes it.
+    std::ofstream(dir / "s.geo") << "nx = 40; ny = 4; nz = 1;\nInclude \"" HALEWING_SOURCE_DIR
+                                    "/bench/strip_solid.geo\";\n";
+    halewing::meshes::GmshSession session;
+    gmsh::open((dir / "s.geo").string());
+    gmsh::model::mesh::generate(3);
+    gmsh::model::mesh::setOrder(2);
+    gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+    gmsh::write((dir / "s.msh").string());
+  }
+  ASSERT_TRUE(fs::exists(dir / "s.msh"));
   const double Ex = 2.34e9, rho = 138.5, L = 0.4508, t = 0.00127;
   {
     std::ofstream f(dir / "s.toml");
