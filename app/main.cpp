@@ -7,12 +7,14 @@
 // ordinary code, takes the output registry's lock (io/atomic_file.hpp) so that it cannot interleave
 // with a commit's renames, and ends the process with _exit.
 //
-// Threads started before main() do not have that mask: OpenBLAS starts its pool while the library
-// loads. A signal the kernel delivered there took the default action and killed the process
+// Threads started before main() would not have that mask: OpenBLAS starts its pool in its library
+// constructor. A signal the kernel delivered there took the default action and killed the process
 // mid-write (leaving the staged directory), and during CHOLMOD's METIS ordering METIS's own SIGTERM
-// handler longjmp'ed on the wrong thread (a segfault). So main restarts the OpenBLAS pool after
-// blocking the signals, and a handler that writes into a pipe (async-signal-safe) catches what still
-// reaches a thread of unknown origin.
+// handler longjmp'ed on the wrong thread (a segfault). So the signals are blocked in the executable's
+// .preinit_array, which glibc's dynamic loader runs before any shared library's constructor: every
+// thread a library starts while loading inherits the mask, whichever BLAS the system provides, and a
+// signal that arrives before main() stays pending until the signalfd takes it. A handler that writes
+// into a pipe (async-signal-safe) still catches what reaches a thread that unblocked the signals.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -35,7 +37,6 @@
 #include <streambuf>
 #include <thread>
 
-#include "app/blas_threads.hpp"
 #include "app/command.hpp"
 #include "fem/errors.hpp"
 #include "io/atomic_file.hpp"
@@ -131,6 +132,15 @@ sigset_t interrupt_signals() {
   return set;
 }
 
+// Called by the dynamic loader before the shared libraries' constructors (ELF .preinit_array; the
+// executable's own, so the tests' binaries, which do not link main.cpp, are unaffected).
+void block_interrupts_before_libraries(int, char**, char**) {
+  const sigset_t set = interrupt_signals();
+  sigprocmask(SIG_BLOCK, &set, nullptr);
+}
+[[gnu::section(".preinit_array"), gnu::used]] void (*g_preinit)(int, char**, char**) =
+    block_interrupts_before_libraries;
+
 int g_signal_pipe[2] = {-1, -1};
 
 extern "C" void forward_signal(int sig) {
@@ -162,7 +172,6 @@ extern "C" void forward_signal(int sig) {
 void start_signal_thread() {
   static sigset_t set = interrupt_signals();
   if (pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) return;  // then the default action stays
-  restart_blas_thread_pool();
   const int sfd = ::signalfd(-1, &set, SFD_CLOEXEC);
   if (sfd < 0 || ::pipe2(g_signal_pipe, O_CLOEXEC) != 0) {
     pthread_sigmask(SIG_UNBLOCK, &set, nullptr);

@@ -453,8 +453,9 @@ TEST(Output, InterruptLeavesEarlierResultsIntact) {
 
 // Every thread of a running halewing blocks SIGINT, SIGTERM and SIGHUP, so that only the clean-up
 // thread (signalfd) ever takes them. OpenBLAS starts its pool before main() runs, with nothing
-// blocked: a signal the kernel gave one of those threads once killed the process mid-write and left
-// the staged directory, and one during the METIS ordering ran METIS's own handler there (segfault).
+// blocked unless the executable blocks them first (its .preinit_array): a signal the kernel gave one
+// of those threads once killed the process mid-write and left the staged directory, and one during
+// the METIS ordering ran METIS's own handler there (segfault).
 // The masks are read from /proc during the solve, then a SIGTERM must end the run cleanly.
 TEST(Output, EveryThreadBlocksTheInterruptSignals) {
   const fs::path dir = fresh_dir("thread_masks");
@@ -470,8 +471,9 @@ TEST(Output, EveryThreadBlocksTheInterruptSignals) {
   for (int attempt = 0; attempt < 5 && interrupted == 0; ++attempt) {
     const pid_t pid = start_modes(dir, model);
     ASSERT_GE(pid, 0);
-    // Until main() has set up its signal handling (SigCgt has SIGTERM) the default action applies,
-    // as documented, and nothing is written: look only afterwards, a few times during the run.
+    // Until main() has set up its signal handling (SigCgt has SIGTERM) the libraries may still be
+    // loading (before the preinit block the default action applies, as documented, and nothing is
+    // written): look only afterwards, a few times during the run.
     const std::string proc = "/proc/" + std::to_string(pid);
     bool ready = false;
     for (int i = 0; i < 20000 && !ready; ++i) {
