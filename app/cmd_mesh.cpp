@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "app/command.hpp"
+#include "io/atomic_file.hpp"
 #include "io/toml_util.hpp"
 #include "io/wing_hook.hpp"
 #include "meshes/wing_builder.hpp"
@@ -17,7 +18,13 @@ int run_mesh(const MeshArgs& a) {
   if (!root.contains("wing"))
     throw InputError(a.model, 0, "`halewing mesh` builds parametric wings: the model has no [wing] table");
   const meshes::WingParams p = io::read_wing(root, a.model);
-  meshes::write_wing_msh(p, a.out);
+  // Staged like every result (a registered temporary, renamed when complete): an interrupt or an
+  // error leaves an earlier FILE.msh as it was and no temporary. Made before the meshing, so that a
+  // bad --out (a directory) is reported at once.
+  io::AtomicPath out(a.out, ".msh");
+  const fem::Model model = meshes::build_wing_model(p, a.model);
+  meshes::write_mesh_msh(model.mesh, out.temp().string());
+  out.commit();
   std::cout << "wrote " << a.out << "\n";
   return 0;
 }

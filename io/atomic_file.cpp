@@ -29,9 +29,9 @@ fs::path output_target(fs::path p) {
   return p;
 }
 
-fs::path temp_beside(const fs::path& target) {
+fs::path temp_beside(const fs::path& target, const std::string& suffix = "") {
   fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  return dir / ("." + target.filename().string() + ".tmp-" + random_suffix());
+  return dir / ("." + target.filename().string() + ".tmp-" + random_suffix() + suffix);
 }
 
 // One record per live temporary or staged directory. The lock also serialises commits against the
@@ -109,7 +109,8 @@ void write_text_atomic(const fs::path& path, const std::string& text) {
   write_file_atomic(path, [&](std::ostream& o) { o << text; });
 }
 
-AtomicPath::AtomicPath(fs::path target) : target_(output_target(std::move(target))), temp_(temp_beside(target_)) {
+AtomicPath::AtomicPath(fs::path target, const std::string& temp_suffix)
+    : target_(output_target(std::move(target))), temp_(temp_beside(target_, temp_suffix)) {
   std::error_code ec;
   if (fs::is_directory(target_, ec))
     throw InputError(target_.string(), 0, "is a directory: name the output file");

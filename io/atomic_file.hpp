@@ -23,11 +23,13 @@ void write_file_atomic(const std::filesystem::path& path,
                        const std::function<void(std::ostream&)>& writer);
 void write_text_atomic(const std::filesystem::path& path, const std::string& text);
 
-// For libraries that write by file name (VTK, PLplot): the temporary path to give them, and
+// For libraries that write by file name (VTK, PLplot, Gmsh): the temporary path to give them, and
 // commit() renames it into place. Without commit() the destructor removes the temporary.
+// `temp_suffix` ends the temporary's name, for a library that picks the format from the extension
+// (Gmsh: ".msh").
 class AtomicPath {
  public:
-  explicit AtomicPath(std::filesystem::path target);
+  explicit AtomicPath(std::filesystem::path target, const std::string& temp_suffix = "");
   ~AtomicPath();
   AtomicPath(const AtomicPath&) = delete;
   AtomicPath& operator=(const AtomicPath&) = delete;

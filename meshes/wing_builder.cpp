@@ -4,7 +4,6 @@
 
 #include <gmsh.h>
 #include <Eigen/Geometry>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -752,9 +751,6 @@ fem::Model build_wing_model(const WingParams& params, const std::string& source)
 
 void write_mesh_msh(const fem::Mesh& mesh, const std::string& path) {
   namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  const fs::path temp = dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + ".msh");
   auto gmsh_type = [](fem::ElementType t) {
     using T = fem::ElementType;
     switch (t) {
@@ -816,18 +812,12 @@ void write_mesh_msh(const fem::Mesh& mesh, const std::string& path) {
     gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
     gmsh::option::setNumber("Mesh.Binary", 0);
     try {
-      gmsh::write(temp.string());
+      gmsh::write(path);
     } catch (const std::exception& e) {
       std::error_code ec;
-      fs::remove(temp, ec);
+      fs::remove(path, ec);
       throw InputError(path, 0, std::string("cannot write mesh: ") + e.what());
     }
-  }
-  std::error_code ec;
-  fs::rename(temp, target, ec);
-  if (ec) {
-    fs::remove(temp, ec);
-    throw InputError(path, 0, "cannot write mesh: " + ec.message());
   }
 }
 

@@ -25,10 +25,12 @@ namespace halewing::meshes {
 // file in messages. Applies the mass correction when p.total_mass > 0.
 fem::Model build_wing_model(const WingParams& p, const std::string& source = "<wing>");
 
-// Writes the mesh of build_wing_model(p) as Gmsh MSH 4.1 (atomically), with its physical groups.
+// Writes the mesh of build_wing_model(p) as Gmsh MSH 4.1, with its physical groups.
 void write_wing_msh(const WingParams& p, const std::string& path);
 
-// Writes any fem::Mesh (nodes, elements, physical groups) as Gmsh MSH 4.1, atomically.
+// Writes any fem::Mesh (nodes, elements, physical groups) as Gmsh MSH 4.1 to exactly `path`, which
+// must end in ".msh" (Gmsh picks the format from it). Not atomic by itself: a command's output goes
+// through io::AtomicPath (app/cmd_mesh.cpp), which also registers it for the interrupt clean-up.
 void write_mesh_msh(const fem::Mesh& mesh, const std::string& path);
 
 // Analytic masses of the parts as modelled (areas/volumes x densities of p, before any mass

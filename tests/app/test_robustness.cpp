@@ -423,8 +423,8 @@ TEST(Output, InterruptLeavesEarlierResultsIntact) {
     kill(pid, sig);
     int w = 0;
     waitpid(pid, &w, 0);
-    // A signal that lands before main() has blocked it (while the shared libraries load) kills the
-    // process by default: nothing was written then, which the checks below confirm.
+    // A signal that lands before the executable's preinit block (while the loader maps the shared
+    // libraries) kills the process by default: nothing was written then, which the checks confirm.
     const int status = WIFEXITED(w) ? WEXITSTATUS(w) : 128 + WTERMSIG(w);
     if (status == 0) {
       ++finished;
@@ -448,6 +448,71 @@ TEST(Output, InterruptLeavesEarlierResultsIntact) {
   }
   EXPECT_GT(interrupted, 0);  // else the delays were all too long to test anything
   std::cout << interrupted << " interrupted, " << finished << " finished\n";
+  fs::remove_all(dir);
+}
+
+// `halewing mesh` stages FILE.msh like every other result. The signal is sent the moment the
+// temporary appears in the directory (Gmsh is writing it), the worst case for a file written by a
+// library under its own name: the clean-up must remove that temporary and leave the earlier mesh
+// byte-identical. (Before the mesh went through io::AtomicPath its temporary was not registered and
+// stayed behind.) A run too quick to be caught is repeated; at least one must be caught.
+TEST(Output, InterruptWhileGmshWritesLeavesEarlierMesh) {
+  const fs::path dir = fresh_dir("interrupt_mesh");
+  {
+    // A coarse spar and ribs (a few thousand elements): the file takes milliseconds to write.
+    std::ofstream(dir / "wing.toml") << "name = \"coarse\"\n[wing]\ncomponents = [\"spar\", \"ribs\"]\n"
+                                        "[mesh_controls]\nspan_size = 0.01\nwidth_elements = 4\n"
+                                        "thickness_elements = 2\nsection_size = 0.004\n";
+  }
+  // A directory as --out is refused (before the meshing: app/cmd_mesh.cpp), and nothing is written.
+  fs::create_directory(dir / "sub");
+  const RunResult bad = run_in(dir, "mesh wing.toml --out sub");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(bad.err.rfind("error: sub: is a directory", 0), 0u) << bad.err;
+  EXPECT_TRUE(fs::is_empty(dir / "sub"));
+  fs::remove(dir / "sub");
+  ASSERT_EQ(run_in(dir, "mesh wing.toml --out wing.msh").status, 0);
+  const std::string before = slurp(dir / "wing.msh");
+  ASSERT_EQ(before.rfind("$MeshFormat", 0), 0u);
+  int caught = 0;
+  for (int attempt = 0; attempt < 10 && caught < 2; ++attempt) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      if (chdir(dir.c_str()) != 0) _exit(99);
+      const int null = ::open("/dev/null", O_WRONLY);
+      dup2(null, 1);
+      dup2(null, 2);
+      execl(kBinary.c_str(), kBinary.c_str(), "mesh", "wing.toml", "--out", "wing.msh", (char*)nullptr);
+      _exit(98);
+    }
+    ASSERT_GT(pid, 0);
+    bool seen = false;
+    for (int w = 0; !seen && waitpid(pid, &w, WNOHANG) == 0;) {
+      std::error_code ec;
+      for (const auto& f : fs::directory_iterator(dir, ec))
+        if (f.path().filename().string().find(".tmp-") != std::string::npos) seen = true;
+    }
+    if (seen) kill(pid, SIGTERM);
+    int w = 0;
+    waitpid(pid, &w, 0);
+    const int status = WIFEXITED(w) ? WEXITSTATUS(w) : 128 + WTERMSIG(w);
+    if (seen) {
+      EXPECT_TRUE(WIFEXITED(w)) << "killed by signal " << (WIFSIGNALED(w) ? WTERMSIG(w) : 0) << ", not cleaned up";
+      // 0 only when the run renamed its finished file before the signal was taken.
+      EXPECT_TRUE(status == 128 + SIGTERM || status == 0) << status;
+      if (status == 128 + SIGTERM) ++caught;
+    } else {
+      EXPECT_EQ(status, 0);
+    }
+    // The same model gives the same file: the earlier mesh or the new one, either way these bytes.
+    EXPECT_EQ(slurp(dir / "wing.msh"), before) << "attempt " << attempt;
+    for (const auto& f : fs::directory_iterator(dir)) {
+      const std::string name = f.path().filename().string();
+      EXPECT_TRUE(name == "wing.toml" || name == "wing.msh") << "left behind: " << f.path();
+    }
+  }
+  EXPECT_GT(caught, 0) << "no run was caught while writing";
+  std::cout << caught << " runs interrupted while Gmsh wrote the file\n";
   fs::remove_all(dir);
 }
 
