@@ -385,18 +385,26 @@ TEST(Output, OutIsAForeignDirectory) {
   fs::remove_all(dir);
 }
 
-// `halewing modes MODEL --out result` started in DIR, output to /dev/null; the child's pid (< 0: fork failed).
-pid_t start_modes(const fs::path& dir, const fs::path& model) {
+// `halewing ARGS...` started in DIR, output to /dev/null; the child's pid (< 0: fork failed).
+pid_t start_halewing(const fs::path& dir, const std::vector<std::string>& args) {
+  std::vector<char*> argv{const_cast<char*>(kBinary.c_str())};
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
     if (chdir(dir.c_str()) != 0) _exit(99);
     const int null = ::open("/dev/null", O_WRONLY);
     dup2(null, 1);
     dup2(null, 2);
-    execl(kBinary.c_str(), kBinary.c_str(), "modes", model.c_str(), "--out", "result", (char*)nullptr);
+    execv(kBinary.c_str(), argv.data());
     _exit(98);
   }
   return pid;
+}
+
+// `halewing modes MODEL --out result` started in DIR.
+pid_t start_modes(const fs::path& dir, const fs::path& model) {
+  return start_halewing(dir, {"modes", model.string(), "--out", "result"});
 }
 
 // Nothing but the results directory in DIR: no staged directory or temporary left behind.
@@ -476,15 +484,7 @@ TEST(Output, InterruptWhileGmshWritesLeavesEarlierMesh) {
   ASSERT_EQ(before.rfind("$MeshFormat", 0), 0u);
   int caught = 0;
   for (int attempt = 0; attempt < 10 && caught < 2; ++attempt) {
-    const pid_t pid = fork();
-    if (pid == 0) {
-      if (chdir(dir.c_str()) != 0) _exit(99);
-      const int null = ::open("/dev/null", O_WRONLY);
-      dup2(null, 1);
-      dup2(null, 2);
-      execl(kBinary.c_str(), kBinary.c_str(), "mesh", "wing.toml", "--out", "wing.msh", (char*)nullptr);
-      _exit(98);
-    }
+    const pid_t pid = start_halewing(dir, {"mesh", "wing.toml", "--out", "wing.msh"});
     ASSERT_GT(pid, 0);
     bool seen = false;
     for (int w = 0; !seen && waitpid(pid, &w, WNOHANG) == 0;) {
