@@ -4,6 +4,7 @@
 // not exist.) The examples themselves are run by their own tests and by scripts/demo.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -52,15 +53,21 @@ TEST(DocsExamples, EveryNamedExampleInputExists) {
 }
 
 TEST(DocsExamples, EveryReadmeCommandExists) {
-  const std::regex cmd_re(R"(build/bin/halewing ([a-z-]+))");
+  const std::regex cmd_re(R"(build/bin/halewing ([a-z][a-z-]*))");
   const std::string text = slurp(kSource / "README.md");
   std::set<std::string> commands;
   for (std::sregex_iterator it(text.begin(), text.end(), cmd_re), end; it != end; ++it) commands.insert((*it)[1]);
   EXPECT_GE(commands.size(), 8u);  // modes, mesh, sweep, compare, flutter, lco, export, convert
+  // `halewing NOSUCH --help` prints the top-level help and exits 0 (CLI11), so the exit status
+  // alone proves nothing: a command's own help has the usage line "Usage: .../halewing CMD ...".
+  const fs::path help = fs::temp_directory_path() / ("halewing-readme-help-" + std::to_string(::getpid()));
   for (const std::string& c : commands) {
-    const int w = std::system((kBinary + " " + c + " --help > /dev/null 2>&1").c_str());
-    EXPECT_TRUE(WIFEXITED(w) && WEXITSTATUS(w) == 0) << "README: `halewing " << c << "` is not a command";
+    const int w = std::system((kBinary + " " + c + " --help > " + help.string() + " 2>&1").c_str());
+    EXPECT_TRUE(WIFEXITED(w) && WEXITSTATUS(w) == 0) << "README: `halewing " << c << " --help` failed";
+    const std::regex usage("Usage: \\S*halewing " + c + " ");
+    EXPECT_TRUE(std::regex_search(slurp(help), usage)) << "README: `halewing " << c << "` is not a command";
   }
+  fs::remove(help);
 }
 
 }  // namespace

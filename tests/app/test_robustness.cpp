@@ -486,15 +486,16 @@ TEST(Output, InterruptWhileGmshWritesLeavesEarlierMesh) {
   for (int attempt = 0; attempt < 10 && caught < 2; ++attempt) {
     const pid_t pid = start_halewing(dir, {"mesh", "wing.toml", "--out", "wing.msh"});
     ASSERT_GT(pid, 0);
-    bool seen = false;
-    for (int w = 0; !seen && waitpid(pid, &w, WNOHANG) == 0;) {
+    // Polled without sleeping: the file takes only milliseconds to write.
+    bool seen = false, ended = false;
+    int w = 0;
+    while (!seen && !(ended = waitpid(pid, &w, WNOHANG) == pid)) {
       std::error_code ec;
       for (const auto& f : fs::directory_iterator(dir, ec))
         if (f.path().filename().string().find(".tmp-") != std::string::npos) seen = true;
     }
     if (seen) kill(pid, SIGTERM);
-    int w = 0;
-    waitpid(pid, &w, 0);
+    if (!ended) waitpid(pid, &w, 0);
     const int status = WIFEXITED(w) ? WEXITSTATUS(w) : 128 + WTERMSIG(w);
     if (seen) {
       EXPECT_TRUE(WIFEXITED(w)) << "killed by signal " << (WIFSIGNALED(w) ? WTERMSIG(w) : 0) << ", not cleaned up";
