@@ -3,6 +3,8 @@
 // follow the contract; bad input leaves nothing behind.
 #include <gtest/gtest.h>
 
+#include "tests/app/file_text.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -16,12 +18,7 @@ using nlohmann::json;
 namespace {
 const std::string kBin = HALEWING_BINARY_DIR "/bin/halewing";
 const std::string kStrip = HALEWING_SOURCE_DIR "/examples/strip/strip.toml";
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using halewing::test::slurp;
 }  // namespace
 
 TEST(Compare, UniformStripAgreesWithBeamTheory) {

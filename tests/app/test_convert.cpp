@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/app/file_text.hpp"
 #include "io/calculix_export.hpp"
 #include "meshes/gmsh_io.hpp"
 
@@ -34,12 +35,7 @@ fs::path temp_dir() {
 
 int run(const std::string& cmd) { return WEXITSTATUS(std::system(cmd.c_str())); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using halewing::test::slurp;
 
 std::string upper(std::string s) {
   for (auto& c : s) c = char(std::toupper(static_cast<unsigned char>(c)));

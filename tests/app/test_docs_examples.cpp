@@ -3,6 +3,8 @@
 // has. (The README named examples/wing/wing.toml and examples/flutter/tang-dowell.toml, which did
 // not exist.) The examples themselves are run by their own tests and by scripts/demo.
 #include <gtest/gtest.h>
+
+#include "tests/app/file_text.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,12 +24,7 @@ namespace {
 const fs::path kSource = HALEWING_SOURCE_DIR;
 const std::string kBinary = std::string(HALEWING_BINARY_DIR) + "/bin/halewing";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using halewing::test::slurp;
 
 // README.md, docs/*.md and the examples' own "Sample run" comments.
 std::vector<fs::path> documents() {

@@ -16,6 +16,8 @@
 // The strip (20 x 2 quad4, 1 m x 0.1 m, steel 10 mm, clamped at x = 0: 360 free DOFs, enough for the
 // sparse Lanczos path, which starts at 150) is written here as MSH 4.1 ASCII.
 #include <gtest/gtest.h>
+
+#include "tests/app/file_text.hpp"
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -32,12 +34,7 @@ namespace {
 
 const std::string kBinary = HALEWING_BINARY_DIR "/bin/halewing";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using halewing::test::slurp;
 
 std::vector<std::string> lines_of(const std::string& s) {
   std::vector<std::string> v;

@@ -5,6 +5,8 @@
 // (the tip store as two masses on one rigid link) solve. Meshes: tests/app/data/model_errors/
 // (make_meshes.py writes them and describes each).
 #include <gtest/gtest.h>
+
+#include "tests/app/file_text.hpp"
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -22,12 +24,7 @@ namespace {
 const std::string kBinary = HALEWING_BINARY_DIR "/bin/halewing";
 const fs::path kData = fs::path(HALEWING_SOURCE_DIR) / "tests/app/data/model_errors";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using halewing::test::slurp;
 
 struct CmdResult {
   int status = -1;

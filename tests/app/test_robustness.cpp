@@ -25,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "tests/app/file_text.hpp"
 #include "io/atomic_file.hpp"
 
 namespace fs = std::filesystem;
@@ -67,12 +68,7 @@ std::string replace(std::string s, const std::string& from, const std::string& t
   return s.replace(p, from.size(), to);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using halewing::test::slurp;
 
 struct RunResult {
   int status = -1;  // exit status, or 128 + signal
