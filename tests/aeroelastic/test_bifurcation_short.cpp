@@ -3,7 +3,7 @@
 // hysteresis with the structural nonlinearity and none without it, and a mid-span rms amplitude of
 // tens of mm (10 to 30 mm, the dissertation's Figs. 4.6-4.7) at U_F + 3 m/s. The same integrator
 // (rk4, dt = 2e-3) and 200 s per speed as the long test, on a coarser speed grid: 0.25 m/s steps
-// from U_F - 1 to U_F + 0.5 m/s instead of 0.1 m/s from 31 to 36 m/s (a hysteresis of one step,
+// from U_F - 1.125 to U_F + 0.375 m/s instead of 0.1 m/s from 31 to 36 m/s (a hysteresis of one step,
 // 0.25 m/s, is resolved; the long test's bound 0.15 m/s is kept).
 #include <gtest/gtest.h>
 
@@ -49,15 +49,15 @@ double linear_flutter_speed() {
 }
 }  // namespace
 
-// DISABLED (first run, 2026-12-17, clean clone): without the structural nonlinearity the 0.25 m/s
-// sweep shows a one-step "hysteresis" (0.25 m/s, asserted 0); onset 33.10 m/s vs U_F 32.851. Either
-// the step is too coarse for the claim or the long test's claim does not hold at dt 2e-3: to be
-// resolved by a step study, not by a looser assertion.
-TEST(BifurcationShort, DISABLED_OnsetAtFlutterAndHysteresisOnlyWithTheStructuralNonlinearity) {
+// The grid is offset by half a step from U_F: at U_F itself the linear growth rate is zero, so a
+// supercritical cycle neither settles nor decays within 200 s (critical slowing down) and a point
+// there reads as "no LCO" going up and "LCO" coming down, a spurious one-step hysteresis. The long
+// test's 0.1 m/s grid (31-36 m/s) has its nearest points 0.05 m/s from U_F = 32.851 m/s.
+TEST(BifurcationShort, OnsetAtFlutterAndHysteresisOnlyWithTheStructuralNonlinearity) {
   const double UF = linear_flutter_speed();
   ASSERT_TRUE(std::isfinite(UF));
   std::vector<double> speeds;
-  for (int k = 0; k <= 6; ++k) speeds.push_back(UF - 1.0 + 0.25 * k);
+  for (int k = 0; k <= 6; ++k) speeds.push_back(UF - 1.125 + 0.25 * k);
   const auto on = sweep(true, speeds, true);
   const auto off = sweep(false, speeds, true);
   for (const auto* r : {&on, &off}) {

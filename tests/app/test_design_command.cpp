@@ -37,13 +37,14 @@ std::map<std::string, double> modes_by_label(const fs::path& model, const fs::pa
   const auto r = run_halewing("modes '" + model.string() + "' --out '" + out.string() + "'");
   EXPECT_EQ(r.status, 0) << r.err;
   std::map<std::string, double> f;
-  for (const auto& m : read_json(out / "modes.json")["modes"])
+  // Keep the document alive: a range-for over a member of a temporary dangles before C++23.
+  const json doc = read_json(out / "modes.json");
+  for (const auto& m : doc["modes"])
     f.emplace(m["label"].get<std::string>(), m["frequency_hz"].get<double>());
   return f;
 }
 
-// DISABLED (failed on its first run, 2026-12-17, clean clone): the start-point modes lack one of 1B/1C/1T (line 48); to be investigated.
-TEST(DesignCommand, DISABLED_ThreeTargetsReachedAndCheckedByModesOfTheDesignedModel) {
+TEST(DesignCommand, ThreeTargetsReachedAndCheckedByModesOfTheDesignedModel) {
   const fs::path dir = scratch_path("design-three");
   const auto start = modes_by_label(kModel, dir / "start");
   ASSERT_TRUE(start.count("1B") && start.count("1C") && start.count("1T"));
@@ -112,8 +113,7 @@ TEST(DesignCommand, BadInputExitsTwoAndWritesNothing) {
   }
 }
 
-// DISABLED (failed on its first run, 2026-12-17, clean clone): fails in 0.7 s like the test above (same start-point check); to be investigated.
-TEST(DesignCommand, DISABLED_ParameterNoTargetDependsOnIsWarnedWithItsElasticity) {
+TEST(DesignCommand, ParameterNoTargetDependsOnIsWarnedWithItsElasticity) {
   const fs::path dir = scratch_path("design-warn");
   const auto start = modes_by_label(kModel, dir / "start");
   // 1T of the strip does not see the on-axis tip mass (no rotary inertia).
