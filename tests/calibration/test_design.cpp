@@ -125,23 +125,28 @@ TEST(Design, TotalMassConstraintIsKept) {
   EXPECT_LT(r.values[0], kT.start);
 }
 
-// DISABLED (first run, 2026-12-17, clean clone): the design ends "not reachable", 1B 3.43 % off the
-// target with material.steel.E at its bound; the engine's handling of the band constraint (or the
-// test's bounds) needs a look before this test can stand.
-TEST(Design, DISABLED_BandConstraintMovesTheModeOutOfTheBand) {
-  // 1B target reached, but 1T must stay out of a band around its start value; E is free to move 1T
-  // and t trades against it.
+// 1B up 5 % while 1T stays out of a band it would fall into by E alone. At the start the elasticities
+// (design --evaluate-only) are d ln f/d ln E = 1/2 for both, d ln f/d ln t = 1.296 (1B) and 0.955 (1T).
+// E alone (+10.3 %) moves 1T by +5 %, inside [0.97, 1.065] f1T: the band forces the trade. To linear
+// order the route above the band needs t <= 0.959 t0 with E = 246 GPa (inside the 260 GPa bound); the
+// route below needs t >= 1.26 t0 with E = 121 GPa (outside the 150 GPa bound), so the design must thin
+// the strip and stiffen the steel. (The first version's band, [0.97, 1.10], needs E = 314 GPa or
+// 121 GPa: no design in the bounds reaches it, and the engine said so.)
+TEST(Design, BandConstraintMovesTheModeOutOfTheBand) {
   Problem s = setup({kE, kT});
   ModalEvaluator ev(s.build, s.params);
   const auto p0 = ev.solve({kE.start, kT.start});
   const double f1b = p0->result.frequencies_hz[mode_with_label(*p0, "1B")];
   const double f1t = p0->result.frequencies_hz[mode_with_label(*p0, "1T")];
-  DesignProblem problem{{{"1B", 1.05 * f1b}}, {}, {{"1T", 0.97 * f1t, 1.10 * f1t}}, 0};
+  const double lo = 0.97 * f1t, hi = 1.065 * f1t;
+  DesignProblem problem{{{"1B", 1.05 * f1b}}, {}, {{"1T", lo, hi}}, 0};
   const DesignResult r = design(ev, s.build, problem);
   EXPECT_TRUE(r.reached) << r.message;
   const double t = independent_hz(s.build, r.values, "1T");
-  EXPECT_TRUE(t <= 0.97 * f1t * (1 + 1e-5) || t >= 1.10 * f1t * (1 - 1e-5)) << t;
+  EXPECT_TRUE(t <= lo * (1 + 1e-5) || t >= hi * (1 - 1e-5)) << t / f1t;
   EXPECT_NEAR(independent_hz(s.build, r.values, "1B") / (1.05 * f1b), 1.0, 0.01);
+  EXPECT_GT(r.values[0], 1.15 * kE.start);  // beyond the E-only design (+10.3 %)
+  EXPECT_LT(r.values[1], kT.start);         // thinner
 }
 
 TEST(Design, ParameterNoTargetDependsOnIsWarned) {
