@@ -12,6 +12,7 @@
 #include "fem/mesh_edit.hpp"
 #include "meshes/wing_geometry.hpp"
 #include "meshes/wing_layout.hpp"
+#include "meshes/wing_mesh_cache.hpp"
 
 namespace halewing::meshes {
 namespace {
@@ -215,9 +216,19 @@ fem::Model build_wing_model(const WingParams& params, const std::string& source)
   fem::Model model;
   model.name = "hale-wing";
   model.source = source;
-  model.mesh = mesh_wing(p, source);
-  const Detachment d = detach_parts(p, model.mesh);
-  add_interfaces(p, d, source, model);
+  // The geometry depends on the mesh inputs only: reused from an earlier build when they match
+  // (meshes/wing_mesh_cache.hpp; property-only changes then skip Gmsh).
+  const std::string key = mesh_key(p, source);
+  WingGeometry g;
+  if (find_wing_geometry(key, g)) {
+    model.mesh = std::move(g.mesh);
+    model.ties = std::move(g.ties);
+  } else {
+    model.mesh = mesh_wing(p, source);
+    const Detachment d = detach_parts(p, model.mesh);
+    add_interfaces(p, d, source, model);
+    store_wing_geometry(key, {model.mesh, model.ties});
+  }
   add_sections_supports_store(p, source, model);
   return model;
 }
