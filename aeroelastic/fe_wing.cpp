@@ -13,62 +13,16 @@
 namespace halewing::aeroelastic {
 namespace {
 
-// Spanwise stations of the FE mode shapes, with the bins of modal::spanwise_shape (40 over the
-// x-range of every node, nodes with positive lumped mass) so that they pair with its labels. In each
-// bin, a mass-weighted least-squares rigid section motion that also carries the spanwise slopes,
-//   u_y = v - phi_x (z - z0) + v' (x - x0),  u_z = w + phi_x (y - y0) + w' (x - x0),
-// about the bin's mass centroid: a bin is 1/40 of the span wide and its nodes need not be
-// symmetric in y at each x (a bin boundary through a node layer rounds some of its nodes either
-// way), so a fit without the slope terms reads the bending slope across the bin as twist. The
-// motion is returned at the elastic axis (y_e, z_e), twist nose up.
-struct Stations {
-  std::vector<std::vector<int>> bins;
-};
-Stations station_bins(const Eigen::Matrix3Xd& X, const std::vector<double>& m, int stations) {
-  const int n = int(X.cols());
-  const double x0 = X.row(0).minCoeff(), x1 = X.row(0).maxCoeff();
-  const double width = std::max(x1 - x0, 1e-12) / stations;
-  Stations s;
-  s.bins.resize(stations);
-  for (int i = 0; i < n; ++i)
-    if (m[i] > 0) s.bins[std::min(stations - 1, int((X(0, i) - x0) / width))].push_back(i);
-  std::vector<std::vector<int>> kept;
-  for (auto& b : s.bins)
-    if (!b.empty()) kept.push_back(std::move(b));
-  s.bins = std::move(kept);
-  return s;
-}
-
+// The FE mode shape at one of the labels' stations (modal::spanwise_bins, whole node layers), from
+// the labels' mass-weighted rigid section fit with spanwise slopes (modal::fit_section) about the
+// bin's centroid (y0, z0), taken to the elastic axis (y_e, z_e), twist nose up.
 void station_motion(const Eigen::Matrix3Xd& X, const std::vector<double>& m, const Eigen::VectorXd& shape,
                     const std::vector<int>& nodes, double ye, double ze, double& x, double& w, double& v, double& phi) {
-  double mt = 0, xc = 0, yc = 0, zc = 0;
-  for (int i : nodes) {
-    mt += m[i];
-    xc += m[i] * X(0, i);
-    yc += m[i] * X(1, i);
-    zc += m[i] * X(2, i);
-  }
-  xc /= mt;
-  yc /= mt;
-  zc /= mt;
-  // Unknowns (v, w, phi_x, v', w').
-  Eigen::Matrix<double, 5, 5> A = Eigen::Matrix<double, 5, 5>::Zero();
-  Eigen::Matrix<double, 5, 1> r = Eigen::Matrix<double, 5, 1>::Zero();
-  for (int i : nodes) {
-    const double dx = X(0, i) - xc, dy = X(1, i) - yc, dz = X(2, i) - zc;
-    Eigen::Matrix<double, 5, 1> gy, gz;
-    gy << 1, 0, -dz, dx, 0;
-    gz << 0, 1, dy, 0, dx;
-    A += m[i] * (gy * gy.transpose() + gz * gz.transpose());
-    r += m[i] * (gy * shape(6 * i + 1) + gz * shape(6 * i + 2));
-  }
-  // A bin of one node layer cannot resolve the slopes: regularise as fit_section does.
-  A += 1e-12 * A.trace() * Eigen::Matrix<double, 5, 5>::Identity();
-  const Eigen::Matrix<double, 5, 1> c = A.ldlt().solve(r);
-  x = xc;
-  v = c(0) - c(2) * (ze - zc);
-  w = c(1) + c(2) * (ye - yc);
-  phi = -c(2);
+  const modal::SectionMotion s = modal::fit_section(X, m, shape, nodes);
+  x = s.x;
+  v = s.v - s.phi * (ze - s.z0);
+  w = s.w + s.phi * (ye - s.y0);
+  phi = -s.phi;
 }
 
 char kind_suffix(const std::string& label) { return label.size() >= 2 ? label.back() : '?'; }
@@ -106,12 +60,12 @@ FeWing build_fe_wing(const fem::Model& model, const FeWingOptions& o) {
   // rigid-section fits about the station centroids.
   const double ye = b.average.elastic_axis_y, ze = b.average.elastic_axis_z;
   const Eigen::Matrix3Xd X = modal::result_node_coordinates(model.mesh, r);
-  const Stations st = station_bins(X, r.system.node_mass, 40);
+  const auto bins = modal::spanwise_bins(X, r.system.node_mass, 40);
   for (size_t k = 0; k < ids.size(); ++k) {
     auto& s = ids[k].shape;
-    if (s.x.size() != st.bins.size()) throw SolverError("fe wing: the stations do not match the mode labels' stations");
-    for (size_t i = 0; i < st.bins.size(); ++i)
-      station_motion(X, r.system.node_mass, r.shapes.col(long(k)), st.bins[i], ye, ze, s.x[i], s.w[i], s.v[i], s.phi[i]);
+    if (s.x.size() != bins.size()) throw SolverError("fe wing: the stations do not match the mode labels' stations");
+    for (size_t i = 0; i < bins.size(); ++i)
+      station_motion(X, r.system.node_mass, r.shapes.col(long(k)), bins[i], ye, ze, s.x[i], s.w[i], s.v[i], s.phi[i]);
   }
   modal::FeBasisOptions fo;
   fo.flap = o.flap;

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <map>
+#include <vector>
 
 namespace halewing::modal {
 
@@ -20,52 +21,82 @@ SectionMotion fit_section(const Eigen::Matrix3Xd& X, const std::vector<double>& 
   }
   if (!(mt > 0)) return s;
   xc /= mt; yc /= mt; zc /= mt;
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero(), B = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d ra = Eigen::Vector3d::Zero(), rb = Eigen::Vector3d::Zero();
-  double ip = 0, total = 0;
+  // Unknowns of the transverse fit (v, w, phi, v', w'); of the axial fit (u, a, b).
+  using M5 = Eigen::Matrix<double, 5, 5>;
+  using V5 = Eigen::Matrix<double, 5, 1>;
+  M5 A = M5::Zero();
+  V5 ra = V5::Zero();
+  Eigen::Matrix3d B = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rb = Eigen::Vector3d::Zero();
+  double ip = 0, sxx = 0, total = 0;
   for (int i : nodes) {
-    const double dy = X(1, i) - yc, dz = X(2, i) - zc;
+    const double dx = X(0, i) - xc, dy = X(1, i) - yc, dz = X(2, i) - zc;
     const double ux = shape(6 * i), uy = shape(6 * i + 1), uz = shape(6 * i + 2);
-    const Eigen::Vector3d gy(1, 0, -dz), gz(0, 1, dy), gx(1, dy, dz);
+    V5 gy, gz;
+    gy << 1, 0, -dz, dx, 0;
+    gz << 0, 1, dy, 0, dx;
+    const Eigen::Vector3d gx(1, dy, dz);
     A += m[i] * (gy * gy.transpose() + gz * gz.transpose());
     ra += m[i] * (gy * uy + gz * uz);
     B += m[i] * gx * gx.transpose();
     rb += m[i] * gx * ux;
     ip += m[i] * (dy * dy + dz * dz);
+    sxx += m[i] * dx * dx;
     total += m[i] * (ux * ux + uy * uy + uz * uz);
   }
-  // Nodes on one line (a beam axis) cannot resolve the rotations: regularise the fits.
-  A += 1e-12 * A.trace() * Eigen::Matrix3d::Identity();
+  // Nodes on one line (a beam axis) cannot resolve the rotations, nodes of one layer (one x) not the
+  // slopes: regularise the fits (the unresolved unknowns come out zero).
+  A += 1e-12 * A.trace() * M5::Identity();
   B += 1e-12 * B.trace() * Eigen::Matrix3d::Identity();
-  const Eigen::Vector3d vwp = A.ldlt().solve(ra);
+  const V5 c = A.ldlt().solve(ra);
   const Eigen::Vector3d uab = B.ldlt().solve(rb);
   double eo = 0;
   for (int i : nodes) {
-    const double dy = X(1, i) - yc, dz = X(2, i) - zc;
-    const double ey = shape(6 * i + 1) - (vwp(0) - vwp(2) * dz);
-    const double ez = shape(6 * i + 2) - (vwp(1) + vwp(2) * dy);
+    const double dx = X(0, i) - xc, dy = X(1, i) - yc, dz = X(2, i) - zc;
+    const double ey = shape(6 * i + 1) - (c(0) - c(2) * dz + c(3) * dx);
+    const double ez = shape(6 * i + 2) - (c(1) + c(2) * dy + c(4) * dx);
     eo += m[i] * (ey * ey + ez * ez);
   }
   s.x = xc; s.y0 = yc; s.z0 = zc;
-  s.v = vwp(0); s.w = vwp(1); s.phi = vwp(2); s.u = uab(0);
-  s.mass = mt; s.polar = ip; s.residual = eo; s.total = total;
+  s.v = c(0); s.w = c(1); s.phi = c(2); s.v_x = c(3); s.w_x = c(4); s.u = uab(0);
+  s.mass = mt; s.polar = ip; s.spread = sxx; s.residual = eo; s.total = total;
   return s;
+}
+
+std::vector<std::vector<int>> spanwise_bins(const Eigen::Matrix3Xd& X, const std::vector<double>& m, int stations) {
+  const int n = int(X.cols());
+  std::vector<std::vector<int>> kept;
+  if (n == 0 || stations < 1) return kept;
+  const double x0 = X.row(0).minCoeff(), x1 = X.row(0).maxCoeff();
+  const double span = std::max(x1 - x0, 1e-12), width = span / stations;
+  std::vector<int> order;
+  for (int i = 0; i < n; ++i)
+    if (m[i] > 0) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return X(0, a) < X(0, b); });
+  // Node layers: runs of x closer than 1e-9 of the span (a mesher's rounding, ~1e-16 relative,
+  // scatters one layer's x). A layer goes whole into the bin of its mean x.
+  std::vector<std::vector<int>> bins(stations);
+  for (size_t a = 0; a < order.size();) {
+    size_t b = a + 1;
+    double sum = X(0, order[a]);
+    while (b < order.size() && X(0, order[b]) - X(0, order[b - 1]) <= 1e-9 * span) sum += X(0, order[b++]);
+    const double xm = sum / double(b - a);
+    const int k = std::clamp(int((xm - x0) / width), 0, stations - 1);
+    bins[k].insert(bins[k].end(), order.begin() + long(a), order.begin() + long(b));
+    a = b;
+  }
+  for (auto& bin : bins)
+    if (!bin.empty()) kept.push_back(std::move(bin));
+  return kept;
 }
 
 SpanwiseShape spanwise_shape(const Eigen::Matrix3Xd& X, const std::vector<double>& m, const Eigen::VectorXd& shape,
                              int stations, const std::vector<double>* rotary_x) {
-  const int n = int(X.cols());
   SpanwiseShape s;
-  if (n == 0) return s;
-  const double x0 = X.row(0).minCoeff(), x1 = X.row(0).maxCoeff();
-  const double width = std::max(x1 - x0, 1e-12) / stations;
-  std::vector<std::vector<int>> bins(stations);
-  for (int i = 0; i < n; ++i)
-    if (m[i] > 0) bins[std::min(stations - 1, int((X(0, i) - x0) / width))].push_back(i);
+  const std::vector<std::vector<int>> bins = spanwise_bins(X, m, stations);
 
   double ef = 0, el = 0, et = 0, ea = 0, eo = 0, total = 0;
   for (const auto& bin : bins) {
-    if (bin.empty()) continue;
     const SectionMotion sm = fit_section(X, m, shape, bin);
     if (!(sm.mass > 0)) continue;
     // A point mass's own inertia about the span axis (a tip store's I_phi) with its node's own
@@ -73,8 +104,9 @@ SpanwiseShape spanwise_shape(const Eigen::Matrix3Xd& X, const std::vector<double
     // be ill-determined there: the store's node has no lever arm).
     if (rotary_x && !rotary_x->empty())
       for (int i : bin) et += (*rotary_x)[i] * shape(6 * i + 3) * shape(6 * i + 3);
-    ef += sm.mass * sm.w * sm.w;
-    el += sm.mass * sm.v * sm.v;
+    // Flap and lag: the section's translation and its spanwise slope across the bin.
+    ef += sm.mass * sm.w * sm.w + sm.spread * sm.w_x * sm.w_x;
+    el += sm.mass * sm.v * sm.v + sm.spread * sm.v_x * sm.v_x;
     et += sm.polar * sm.phi * sm.phi;
     ea += sm.mass * sm.u * sm.u;
     eo += sm.residual;

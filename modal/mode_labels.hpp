@@ -1,10 +1,17 @@
 #pragma once
 // Beam-like identification of FE modes from their spanwise kinematics.
 //
-// The nodes are binned into spanwise stations (x). At each station the mode's translations are
-// fitted, mass-weighted, by a rigid cross-section motion about the station's mass centroid (y0, z0):
-//   u_y = v - phi (z - z0),  u_z = w + phi (y - y0),  u_x = u + a (y - y0) + b (z - z0).
-// Kinetic-energy fractions (translational, lumped node masses): flap sum m w^2, lag sum m v^2,
+// The nodes are binned into spanwise stations (x; spanwise_bins: whole node layers per bin). At each
+// station the mode's translations are fitted, mass-weighted, by a rigid cross-section motion with
+// the spanwise bending slopes across the bin, about the station's mass centroid (x0, y0, z0):
+//   u_y = v - phi (z - z0) + v' (x - x0),  u_z = w + phi (y - y0) + w' (x - x0),
+//   u_x = u + a (y - y0) + b (z - z0).
+// Why the slopes and the whole layers: a bin is 1/40 of the span; where its nodes are not symmetric
+// in y at each x (a bin edge through a node layer, which a mesher's rounding scatters to either side,
+// or a skewed/unstructured mesh), a fit without w' reads the bending slope across the bin as twist
+// (the 60 x 4 quad8 strip of examples/strip read phi ~ 4 rad per m of tip deflection in 1B).
+// Kinetic-energy fractions (translational, lumped node masses): flap sum m w^2 + S_xx w'^2
+// (S_xx = sum m (x - x0)^2), lag sum m v^2 + S_xx v'^2,
 // torsion sum I_p phi^2 (I_p the station's polar inertia) + point masses' I_xx r_x^2, axial sum m u^2; what the rigid section
 // cannot explain (ribs flapping, plate modes) is "other".
 //
@@ -35,7 +42,9 @@ struct SpanwiseShape {
 struct SectionMotion {
   double x = 0, y0 = 0, z0 = 0;        // mass centroid
   double u = 0, v = 0, w = 0, phi = 0;  // axial, lag (y), flap (z), twist (about x)
+  double v_x = 0, w_x = 0;             // spanwise slopes v', w' across the nodes (0 for one layer)
   double mass = 0, polar = 0;          // section mass and polar inertia about the centroid
+  double spread = 0;                   // sum m (x - x0)^2 (0 for one layer)
   double residual = 0;                 // sum m |u_yz - rigid fit|^2 (energy the rigid section misses)
   double total = 0;                    // sum m |u|^2
   // Deflections at a point (y, z) of the section: the flap and lag displacement there.
@@ -44,6 +53,12 @@ struct SectionMotion {
 };
 SectionMotion fit_section(const Eigen::Matrix3Xd& node_xyz, const std::vector<double>& node_mass,
                           const Eigen::VectorXd& shape, const std::vector<int>& nodes);
+
+// The spanwise bins: `stations` equal bins over the x-range of all nodes; the nodes of positive mass,
+// grouped into layers (x within 1e-9 of the span of its neighbour in x), each layer whole in the bin
+// of its mean x; empty bins dropped, ascending x. spanwise_shape's stations are these bins.
+std::vector<std::vector<int>> spanwise_bins(const Eigen::Matrix3Xd& node_xyz, const std::vector<double>& node_mass,
+                                            int stations);
 
 // node_xyz: 3 x nodes; node_mass: lumped mass per node; shape: 6 entries per node (translations used);
 // rotary_x: optional point-mass inertia about x per node; I_xx r_x^2 (r_x the node's own rotation) is
