@@ -95,8 +95,9 @@ TEST(Figures, PlotLayerRules) {
 }
 
 // compare on the strip: every shape figure has the difference panel under it.
-// DISABLED (failed on its first run, 2026-12-17, clean clone): "model_3B.svg: no frame found": the SVG reader finds no frame in the two-panel compare figure; reader or figure to be fixed.
-TEST(Figures, DISABLED_Compare) {
+// (3B crosses every corner, so its legend goes outside and the frames shrink to 42 % of the page:
+// the SVG reader once took only strokes over half the page for frames and found none.)
+TEST(Figures, Compare) {
   const fs::path out = scratch_path("figures-compare");
   const auto r = run_halewing("compare " + kSrc + "/examples/strip/strip.toml --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.err;

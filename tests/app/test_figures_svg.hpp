@@ -145,10 +145,15 @@ inline SvgFigure read_svg_figure(const std::string& text) {
       f.marker_lines.push_back(pts);
     }
   }
-  // Frames: the long horizontal axis lines (half the page width or more), bottom/top pairs.
+  // Frames: the long horizontal axis lines, bottom/top pairs. All frames of a figure share one width
+  // (PLplot boxes of one viewport column); a legend placed outside shrinks them, to well under half
+  // the page when its texts are long, so the test is against the longest black stroke (tick marks are
+  // a few points, frames hundreds), with a quarter page as the floor.
+  double widest = 0;
+  for (const auto& s : horizontal) widest = std::max(widest, s.len);
   std::vector<Seg> longest;
   for (const auto& s : horizontal)
-    if (s.len > 0.5 * f.width) longest.push_back(s);
+    if (s.len > 0.25 * f.width && s.len > 0.99 * widest) longest.push_back(s);
   std::sort(longest.begin(), longest.end(), [](const Seg& a, const Seg& b) { return a.a.y < b.a.y; });
   for (size_t i = 0; i + 1 < longest.size(); i += 2)
     f.frames.push_back({std::min(longest[i].a.x, longest[i].b.x), longest[i].a.y, std::max(longest[i].a.x, longest[i].b.x), longest[i + 1].a.y});
