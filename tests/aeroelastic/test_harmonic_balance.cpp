@@ -1,0 +1,283 @@
+// Harmonic balance, continuation, folds and stability (aeroelastic/harmonic_balance.hpp,
+// continuation.hpp, floquet.hpp) on the typical section of Lee, Price & Wong 1999 (Prog. Aerosp.
+// Sci. 35, 205-334: mu = 100, a_h = -1/2, x_alpha = 1/4, r_alpha = 1/2, omega_bar = 0.2, no
+// structural damping, Jones's two-term Wagner approximation = the "theodorsen-jones" set; linear
+// flutter U* = 6.2851) with a polynomial pitch spring alpha + beta_3 alpha^3 + beta_5 alpha^5.
+//
+// References used here (published LCO amplitudes for this case were not found in the material
+// searched, so the checks are these):
+//  * one harmonic (N = 1) against the describing function: for a pure odd polynomial spring the
+//    one-harmonic balance is exactly the linear flutter problem with the pitch stiffness scaled by
+//    1 + 3/4 beta_3 A^2 + 5/8 beta_5 A^4, solved here by halewing's linear flutter code
+//    (analyse_flutter: state-space eigenvalues + bisection), an independent path;
+//  * near the Hopf point the amplitude grows as A^2 = (U - U_F) / (3/4 beta_3 dU_F/dkappa), the
+//    closed-form one-harmonic scaling, dU_F/dkappa from two flutter solves;
+//  * N = 5 against halewing's own RK4 time marching of the same equations;
+//  * Floquet multipliers (monodromy matrix) against Hill's method, every point of a branch.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "aeroelastic/bifurcation.hpp"
+#include "aeroelastic/continuation.hpp"
+#include "aeroelastic/flutter.hpp"
+#include "aeroelastic/floquet.hpp"
+#include "aeroelastic/harmonic_balance.hpp"
+#include "aeroelastic/lco_systems.hpp"
+#include "aeroelastic/time_integration.hpp"
+
+namespace ae = halewing::aeroelastic;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+ae::TypicalSection lee_price_wong() {
+  ae::TypicalSection ts;
+  ts.mass_ratio = 100;
+  ts.a = -0.5;
+  ts.x_alpha = 0.25;
+  ts.r_alpha = 0.5;
+  ts.frequency_ratio = 0.2;
+  return ts;
+}
+ae::AeroSettings jones() {
+  ae::AeroSettings st;
+  st.kind = ae::AeroKind::Onera;
+  st.density = 1.0;
+  st.onera = ae::builtin_onera_set("theodorsen-jones");
+  return st;
+}
+std::vector<double> range(double a, double step, double b) {
+  std::vector<double> v;
+  for (int i = 0; a + i * step <= b + 1e-12; ++i) v.push_back(a + i * step);
+  return v;
+}
+// Linear flutter speed and frequency of the section with the pitch stiffness scaled by kappa.
+std::pair<double, double> flutter_with_pitch_stiffness(double kappa) {
+  auto sys = ae::build_typical_section(lee_price_wong());
+  sys.K(1, 1) *= kappa;
+  const auto r = ae::analyse_flutter(sys, jones(), range(1.0, 0.25, 14.0), {1e-9});
+  if (!r.flutter_speed) return {NAN, NAN};
+  return {*r.flutter_speed, 2 * kPi * *r.flutter_frequency_hz};
+}
+
+ae::Branch trace(ae::PolynomialPitchSection& sec, int N, double Umax, ae::StabilityMethod stab, double ds_max = 0.5,
+                 double max_rms = INFINITY) {
+  const ae::HopfPoint h = ae::locate_hopf(sec, range(4.0, 0.25, 9.0));
+  EXPECT_TRUE(h.found) << h.reason;
+  ae::HbSettings hs;
+  hs.harmonics = N;
+  ae::HarmonicBalance hb(sec, hs);
+  ae::ContinuationSettings cs;
+  cs.parameter_min = 0.5 * h.parameter;
+  cs.parameter_max = Umax;
+  cs.output = sec.pitch_output();
+  cs.amplitude_reference = 0.05;  // rad of pitch per unit arclength
+  cs.parameter_reference = 0.05;
+  cs.ds_max = ds_max;
+  cs.stability = stab;
+  cs.floquet_steps = 400;
+  cs.max_output_rms = max_rms;
+  return ae::continue_limit_cycles(hb, h, cs);
+}
+}  // namespace
+
+// The AFT Jacobian (DFT of the sampled df/dx) equals central differences of the AFT residual.
+// Broken once (sign of the sin-column term flipped): max relative error 1.0.
+TEST(HarmonicBalance, AftJacobianEqualsFiniteDifferencesOfTheResidual) {
+  ae::PolynomialPitchSection sec(lee_price_wong(), jones(), 3.0, 2.0);
+  sec.set_parameter(7.0);
+  ae::HbSettings hs;
+  hs.harmonics = 3;
+  hs.time_samples = 16;  // coarse on purpose: aliasing terms must be in the Jacobian too
+  ae::HarmonicBalance hb(sec, hs);
+  Eigen::VectorXd X = Eigen::VectorXd::Random(hb.unknowns()) * 0.2;
+  const double w = 0.6;
+  Eigen::MatrixXd JX;
+  Eigen::VectorXd dw, dU;
+  hb.jacobian(X, w, JX, dw, &dU);
+  Eigen::MatrixXd JF(hb.unknowns(), hb.unknowns());
+  Eigen::VectorXd Rp, Rm;
+  for (int c = 0; c < hb.unknowns(); ++c) {
+    const double h = 1e-6;
+    Eigen::VectorXd Xp = X, Xm = X;
+    Xp(c) += h;
+    Xm(c) -= h;
+    hb.residual(Xp, w, Rp);
+    hb.residual(Xm, w, Rm);
+    JF.col(c) = (Rp - Rm) / (2 * h);
+  }
+  hb.residual(X, w + 1e-6, Rp);
+  hb.residual(X, w - 1e-6, Rm);
+  const Eigen::VectorXd dwF = (Rp - Rm) / 2e-6;
+  sec.set_parameter(7.0 + 1e-6);
+  hb.residual(X, w, Rp);
+  sec.set_parameter(7.0 - 1e-6);
+  hb.residual(X, w, Rm);
+  sec.set_parameter(7.0);
+  const Eigen::VectorXd dUF = (Rp - Rm) / 2e-6;
+  const double ej = (JX - JF).norm() / JF.norm(), ew = (dw - dwF).norm() / dwF.norm(), eu = (dU - dUF).norm() / dUF.norm();
+  std::printf("relative errors: J_X %.2e, dR/domega %.2e, dR/dU %.2e\n", ej, ew, eu);
+  EXPECT_LT(ej, 1e-7);  // central differences of a polynomial: O(h^2) ~ 1e-12 plus round-off
+  EXPECT_LT(ew, 1e-7);
+  EXPECT_LT(eu, 1e-5);  // forward difference in U inside the engine: O(h)
+}
+
+// One harmonic = the describing-function flutter problem, to the solvers' tolerances, along the
+// whole branch from the Hopf point to 1.6 U_F; the Hopf point is the linear flutter point; the
+// amplitude follows the closed-form square-root law near it. Broken once (3/4 -> 1 in the pitch
+// cubic's share... i.e. the cubic coefficient of the model doubled): U differs by 20 %.
+TEST(HarmonicBalance, OneHarmonicIsTheDescribingFunctionAndTheHopfIsTheFlutterPoint) {
+  const double beta = 3.0;
+  ae::PolynomialPitchSection sec(lee_price_wong(), jones(), beta);
+  const auto [UF, wF] = flutter_with_pitch_stiffness(1.0);
+  const ae::Branch br = trace(sec, 1, 1.6 * UF, ae::StabilityMethod::Hill);
+  std::printf("U_F %.6f (Lee, Price & Wong: 6.2851), Hopf %.6f; omega %.6f / %.6f; %zu points, end: %s\n", UF,
+              br.hopf.parameter, wF, br.hopf.omega, br.points.size(), br.end_reason.c_str());
+  EXPECT_NEAR(br.hopf.parameter, UF, 1e-6 * UF);
+  EXPECT_NEAR(br.hopf.omega, wF, 1e-5 * wF);
+  EXPECT_NEAR(UF, 6.2851, 0.02 * 6.2851);
+  ASSERT_GT(br.points.size(), 8u);
+  EXPECT_TRUE(br.folds.empty());
+  double worst_u = 0, worst_w = 0;
+  for (const auto& p : br.points) {
+    const double A = p.output_first_harmonic;
+    const auto [Ud, wd] = flutter_with_pitch_stiffness(ae::equivalent_pitch_stiffness_factor(beta, 0.0, A));
+    worst_u = std::max(worst_u, std::abs(p.parameter - Ud) / Ud);
+    worst_w = std::max(worst_w, std::abs(p.omega - wd) / wd);
+    EXPECT_TRUE(p.stable) << "U " << p.parameter;  // hardening spring: supercritical, stable (Hill)
+  }
+  std::printf("one harmonic vs describing function over the branch: worst U %.2e, omega %.2e\n", worst_u, worst_w);
+  EXPECT_LT(worst_u, 1e-6);
+  EXPECT_LT(worst_w, 1e-5);
+  EXPECT_GT(br.points.back().parameter, 1.5 * UF);
+  // Square-root law: A^2 / (U - U_F) -> 1 / (3/4 beta dU_F/dkappa) as U -> U_F.
+  const double dk = 1e-4;
+  const double dUdk = (flutter_with_pitch_stiffness(1 + dk).first - flutter_with_pitch_stiffness(1 - dk).first) / (2 * dk);
+  const double c_theory = 1.0 / (0.75 * beta * dUdk);
+  const auto& p = br.points[1];  // 2 x the start amplitude
+  const double c_hb = p.output_first_harmonic * p.output_first_harmonic / (p.parameter - br.hopf.parameter);
+  std::printf("A^2/(U - U_F): HB %.6g at A = %.3g rad, closed form %.6g (dU_F/dkappa %.6g)\n", c_hb, p.output_first_harmonic,
+              c_theory, dUdk);
+  EXPECT_NEAR(c_hb / c_theory, 1.0, 0.01);  // O(A^2) curvature of U_F(kappa) at A ~ 1e-3 rad
+}
+
+// Five harmonics against halewing's RK4 time marching of the same equations at 1.1, 1.3 and
+// 1.5 U_F: pitch peak amplitude within 2 % and frequency within 0.5 % (the bounds; the
+// measured differences are far smaller), and the N = 1, 3, 5, 7 convergence printed.
+TEST(HarmonicBalance, FiveHarmonicsAgreeWithTimeMarchingOfTheCubicSection) {
+  const double beta = 3.0;
+  ae::PolynomialPitchSection sec(lee_price_wong(), jones(), beta);
+  const double UF = flutter_with_pitch_stiffness(1.0).first;
+  std::vector<ae::Branch> branches;
+  for (int N : {1, 3, 5, 7}) branches.push_back(trace(sec, N, 1.55 * UF, ae::StabilityMethod::None, 0.25));
+  const ae::Branch& br = branches[2];
+  ae::HbSettings hs;
+  hs.harmonics = 5;
+  ae::HarmonicBalance hb(sec, hs);
+  for (double r : {1.1, 1.3, 1.5}) {
+    const double U = r * UF;
+    // The branch point nearest U, then a fixed-U Newton solve there.
+    auto solve_at = [&](const ae::Branch& b, int N) {
+      size_t best = 0;
+      for (size_t i = 0; i < b.points.size(); ++i)
+        if (std::abs(b.points[i].parameter - U) < std::abs(b.points[best].parameter - U)) best = i;
+      ae::HbSettings h2;
+      h2.harmonics = N;
+      ae::HarmonicBalance hbN(sec, h2);
+      Eigen::VectorXd X = b.points[best].X;
+      double w = b.points[best].omega;
+      sec.set_parameter(U);
+      const auto nr = ae::solve_fixed_parameter(hbN, X, w, b.hopf.phase_state);
+      EXPECT_TRUE(nr.converged);
+      return std::make_tuple(hbN.output_peak(X, sec.pitch_output()), w, X);
+    };
+    std::printf("U/U_F %.2f: pitch peak [deg] N=1 %.5f", r, std::get<0>(solve_at(branches[0], 1)) * 180 / kPi);
+    for (int k : {1, 2, 3}) std::printf(", N=%d %.5f", 2 * k + 1, std::get<0>(solve_at(branches[k], 2 * k + 1)) * 180 / kPi);
+    const auto [peak, w, X] = solve_at(br, 5);
+    // Time marching from the HB state shrunk by 20 %: the cycle must attract it.
+    sec.set_parameter(U);
+    ae::AutonomousOde ode(sec);
+    ae::IntegratorSettings is;
+    is.dt = 0.01;
+    ae::Integrator integ(ode.size(), is);
+    Eigen::VectorXd x = hb.state_at(X, 0.0);
+    x.head(4) *= 0.8;
+    integ.march(ode, x.data(), 0, 3000, 0.01, nullptr);
+    double pk = 0, t_first = NAN, t_last = NAN, prev = x(1);
+    int ups = 0;
+    integ.march(ode, x.data(), 0, 500, 0.01, [&](double t, const double* s) {
+      pk = std::max(pk, std::abs(s[1]));
+      if (t > 0 && prev < 0 && s[1] >= 0) {
+        const double tc = t - 0.01 * s[1] / (s[1] - prev);
+        if (std::isnan(t_first)) t_first = tc;
+        t_last = tc;
+        ++ups;
+      }
+      prev = s[1];
+      return true;
+    });
+    const double w_tm = 2 * kPi * (ups - 1) / (t_last - t_first);
+    std::printf("; time marching %.5f deg, omega HB %.6f / TM %.6f\n", pk * 180 / kPi, w, w_tm);
+    EXPECT_NEAR(peak / pk, 1.0, 0.02);
+    EXPECT_NEAR(w / w_tm, 1.0, 0.005);
+  }
+}
+
+// A softening-hardening spring (beta_3 = -3, beta_5 = 10): subcritical Hopf, a fold at the
+// minimum of the equivalent stiffness (A^2 = -3/4 beta_3 / (2 5/8 beta_5)), the branch unstable
+// between the Hopf point and the fold and stable beyond it; Floquet and Hill agree at every point.
+// Broken once (fold detection off): no fold reported.
+TEST(HarmonicBalance, FoldOfASubcriticalBranchAndStabilityByFloquetAndHill) {
+  const double b3 = -3.0, b5 = 10.0;
+  ae::PolynomialPitchSection sec(lee_price_wong(), jones(), b3, b5);
+  const ae::Branch b1 = trace(sec, 1, 7.5, ae::StabilityMethod::None);
+  ASSERT_EQ(b1.folds.size(), 1u) << b1.end_reason;
+  const auto& f1 = b1.points[b1.folds[0]];
+  const double A2 = -0.75 * b3 / (2 * 0.625 * b5);
+  const double kmin = ae::equivalent_pitch_stiffness_factor(b3, b5, std::sqrt(A2));
+  const auto [Uf, wf] = flutter_with_pitch_stiffness(kmin);
+  std::printf("N=1 fold: U %.7f (describing function %.7f), A %.6f (%.6f) rad, omega %.6f (%.6f)\n", f1.parameter, Uf,
+              f1.output_first_harmonic, std::sqrt(A2), f1.omega, wf);
+  EXPECT_NEAR(f1.parameter, Uf, 1e-6 * Uf);
+  EXPECT_NEAR(f1.output_first_harmonic, std::sqrt(A2), 2e-3 * std::sqrt(A2));  // flat minimum: A to sqrt of U's error
+  EXPECT_LT(f1.parameter, b1.hopf.parameter);
+
+  // Seven harmonics and the upper branch up to a pitch amplitude of 0.51 rad (rms 0.36; U ~ 5.75:
+  // there the 7-harmonic cycle is a cycle of the ODE, |mu_trivial - 1| small; further up the
+  // quintic term steepens the wave).
+  const ae::Branch b5b = trace(sec, 7, 6.3, ae::StabilityMethod::Both, 0.5, 0.36);
+  ASSERT_EQ(b5b.folds.size(), 1u) << b5b.end_reason;
+  const int fi = b5b.folds[0];
+  std::printf("N=7 fold at U %.6f (N=1 %.6f); %zu points\n", b5b.points[fi].parameter, f1.parameter, b5b.points.size());
+  int agree = 0, compared = 0;
+  for (int i = 0; i < static_cast<int>(b5b.points.size()); ++i) {
+    const auto& p = b5b.points[i];
+    if (i == fi) continue;  // at the fold a multiplier is 1 to within the integration error
+    ++compared;
+    agree += p.floquet_stable == p.hill_stable;
+    // Floquet exponent ln|mu|/T against Hill's real part.
+    const double fe = std::log(p.floquet_max_modulus) / (2 * kPi / p.omega);
+    if (i % 5 == 0)
+      std::printf("  U %.5f A %.4f: Floquet |mu| %.6f (exponent %+.3e), Hill %+.3e, trivial |mu-1| %.1e -> %s\n", p.parameter,
+                  p.output_first_harmonic, p.floquet_max_modulus, fe, p.hill_max_real, p.floquet_trivial_error,
+                  p.stable ? "stable" : "unstable");
+    EXPECT_EQ(p.floquet_stable, p.hill_stable) << "U " << p.parameter;
+    EXPECT_EQ(p.stable, i > fi) << "U " << p.parameter << " index " << i << " fold " << fi;
+    if (std::abs(fe) > 1e-3) EXPECT_NEAR(p.hill_max_real / fe, 1.0, 0.05) << "U " << p.parameter;
+  }
+  EXPECT_EQ(agree, compared);
+}
+
+TEST(HarmonicBalance, HarmonicCountOutOfRangeIsRefused) {
+  for (int N : {0, -1, ae::kMaxHarmonics + 1}) {
+    ae::HbSettings s;
+    s.harmonics = N;
+    EXPECT_THROW(s.validate(), std::invalid_argument) << N;
+  }
+  ae::HbSettings s;
+  s.harmonics = 4;
+  s.time_samples = 8;  // < 2N + 1
+  EXPECT_THROW(s.validate(), std::invalid_argument);
+}
