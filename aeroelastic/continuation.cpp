@@ -240,10 +240,12 @@ class Tracer {
     return t;
   }
   // Corrector: extra equation row `extra` . zh = extra_value (arclength hyperplane or amplitude).
+  // J0: a Jacobian to start the chord iterations with (the previous point's), else computed at zh.
   bool correct(Eigen::VectorXd& zh, const Eigen::VectorXd& extra, double extra_value, int& iterations,
-               Eigen::MatrixXd* Jout = nullptr) {
+               Eigen::MatrixXd* Jout = nullptr, const Eigen::MatrixXd* J0 = nullptr) {
     Eigen::MatrixXd J;
-    jacobian(zh, J);
+    if (J0) J = *J0;
+    else jacobian(zh, J);
     Eigen::MatrixXd A(m_ + 2, m_ + 2);
     A.topRows(m_ + 1) = J;
     A.row(m_ + 1) = extra.transpose();
@@ -390,10 +392,13 @@ Branch continue_limit_cycles(HarmonicBalance& hb, const HopfPoint& hopf, const C
   const double cos_turn = std::cos(st.max_turn_deg * kPi / 180.0);
   const double a_start = std::abs(z1(ia));
   // Corrected point at arclength s from (zk, tk): returns success, the point, its tangent, iterations.
+  // The chord iterations start from a Jacobian at the predicted point. (Starting them from the
+  // previous point's Jacobian, which the tangent needed anyway, was tried: more iterations per
+  // step, so the step did not grow and the wing's branch took twice the points.)
+  Eigen::MatrixXd Jn;
   auto step_from = [&](const Eigen::VectorXd& zk, const Eigen::VectorXd& tk, double s, Eigen::VectorXd& zn,
                        Eigen::VectorXd& tn, int& it) {
     zn = zk + s * tk;
-    Eigen::MatrixXd Jn;
     const Eigen::VectorXd row = tr.weighted(tk);
     if (!tr.correct(zn, row, row.dot(zk) + s, it, &Jn)) return false;
     tn = tr.tangent(Jn, tk);

@@ -20,6 +20,7 @@
 #include "aeroelastic/flutter.hpp"
 #include "aeroelastic/nonlinear_wing.hpp"
 #include "app/command.hpp"
+#include "app/lco_harmonic_balance.hpp"
 #include "fem/errors.hpp"
 #include "io/aero_input.hpp"
 #include "io/atomic_file.hpp"
@@ -45,6 +46,7 @@ int run(const std::string& input, const std::string& out_opt, bool quiet) {
   if (in.typical_section) throw InputError(input, 0, "halewing lco needs a [wing] (the nonlinear beam model), not a typical section");
   if (in.aero.kind == ae::AeroKind::Theodorsen)
     throw InputError(input, 0, "halewing lco needs a time-domain [aero] model: onera, quasi-steady or steady (theodorsen is frequency-domain)");
+  if (in.lco.harmonic_balance) return run_lco_harmonic_balance(in, input, out_opt, quiet);  // docs/lco.md
   const auto& L = in.lco;
   ae::BifurcationSettings bs;
   bs.speeds = L.speeds.empty() ? in.speeds : L.speeds;
@@ -83,6 +85,7 @@ int run(const std::string& input, const std::string& out_opt, bool quiet) {
       fe.emplace(io::read_fe_structure(in));
       basis = fe->fe.basis;
       beam_wing = fe->wing;
+      beam_wing.chord = fe->beam.chord;  // BREAK
     } else {
       basis = modal::uniform_beam_basis(in.wing.beam_properties(), in.flap_modes, in.lag_modes, in.torsion_modes,
                                         in.store_in_modes, in.mode_samples);

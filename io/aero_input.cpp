@@ -222,7 +222,10 @@ AeroInput read_aero_input(const std::filesystem::path& path) {
     if (!std::filesystem::is_regular_file(p)) r.fail(*m, "structure.model: '" + p.string() + "' is not a file");
     in.structure_model = p.string();
     in.structure_modes = r.integer(*structure, "structure", "modes", 0, 0, 1000);
-    if (structure->get("chord")) in.structure_chord = r.positive(*structure, "structure", "chord", 0, true);
+    if (const toml::node* c = structure->get("chord")) {
+      in.structure_chord = r.positive(*structure, "structure", "chord", 0, true);
+      in.structure_chord_line = r.line_of(*c);
+    }
     in.structure_stations = r.integer(*structure, "structure", "stations", 20, 4, 1000);
     if (const toml::node* d = structure->get("damping")) {
       if (!d->is_table()) r.fail(*d, "structure.damping must be a table {flap, lag, torsion} (modal damping ratios)");
@@ -373,7 +376,8 @@ AeroInput read_aero_input(const std::filesystem::path& path) {
                               "rtol", "atol", "dt_max", "sample_dt", "gravity", "drag", "geometric_twist", "stalled_moment",
                               "stalled_moment_ramp_deg", "drag_cd0", "drag_per_deg2", "static_lift", "static_threshold_mm",
                               "perturbation", "speeds", "time_series_speed", "stall_r_squared", "structural_quartic",
-                              "decay_ratio"});
+                              "decay_ratio", "method", "harmonics", "hb_time_samples", "ds_min", "ds_max", "max_points",
+                              "amplitude_reference_mm", "speed_reference", "stability", "floquet_steps"});
     auto& l = in.lco;
     l.present = true;
     l.duration_s = r.positive(*lc, "lco", "duration_s", l.duration_s, false);
@@ -425,6 +429,25 @@ AeroInput read_aero_input(const std::filesystem::path& path) {
       if (!(l.speeds[i] > 0)) r.fail(*lc->get("speeds"), "lco.speeds must be > 0");
       if (i > 0 && !(l.speeds[i] > l.speeds[i - 1])) r.fail(*lc->get("speeds"), "lco.speeds must increase");
     }
+    const std::string method = r.string(*lc, "lco", "method", "time-marching");
+    if (method != "time-marching" && method != "harmonic-balance")
+      r.fail(*lc->get("method"), "lco.method must be \"time-marching\" or \"harmonic-balance\" (got \"" + method + "\")");
+    l.harmonic_balance = method == "harmonic-balance";
+    l.method_line = line_of_key("method");
+    l.harmonics = r.integer(*lc, "lco", "harmonics", 5, 1, 25);
+    l.hb_time_samples = r.integer(*lc, "lco", "hb_time_samples", 0, 0, 4096);
+    if (l.hb_time_samples != 0 && l.hb_time_samples < 2 * l.harmonics + 1)
+      r.fail(line_of_key("hb_time_samples"), "lco.hb_time_samples must be 0 (automatic) or at least 2 harmonics + 1");
+    l.ds_min = r.in_range(*lc, "lco", "ds_min", 1e-4, 1e-8, 1.0, "must be in [1e-8, 1]");
+    l.ds_max = r.in_range(*lc, "lco", "ds_max", 2.0, 1e-6, 100.0, "must be in [1e-6, 100]");
+    if (!(l.ds_min <= l.ds_max)) r.fail(line_of_key("ds_max"), "lco.ds_max must be at least lco.ds_min");
+    l.max_points = r.integer(*lc, "lco", "max_points", 400, 3, 100000);
+    l.amplitude_reference_mm = r.in_range(*lc, "lco", "amplitude_reference_mm", 2.0, 1e-6, 1e4, "must be in [1e-6, 1e4] mm");
+    l.speed_reference = r.in_range(*lc, "lco", "speed_reference", 0.2, 1e-6, 1e3, "must be in [1e-6, 1e3] m/s");
+    l.stability = r.string(*lc, "lco", "stability", "floquet");
+    if (l.stability != "floquet" && l.stability != "hill" && l.stability != "both" && l.stability != "none")
+      r.fail(*lc->get("stability"), "lco.stability must be floquet, hill, both or none (got \"" + l.stability + "\")");
+    l.floquet_steps = r.integer(*lc, "lco", "floquet_steps", 128, 8, 100000);
     const std::string sl = r.string(*lc, "lco", "static_lift", "naca0012-assumed");
     if (sl == "naca0012-assumed") {
       l.static_lift = aeroelastic::builtin_static_lift(sl);
@@ -470,6 +493,7 @@ aeroelastic::FeWing read_fe_structure(const AeroInput& in) {
   o.damping_lag = in.wing.damping_lag;
   o.damping_torsion = in.wing.damping_torsion;
   o.chord = in.structure_chord;
+  o.chord_where = SourceRef{in.file.string(), in.structure_chord_line};
   o.beam.stations = in.structure_stations;
   o.modes_where = SourceRef{in.file.string(), in.modes_line};
   aeroelastic::FeWing fe = aeroelastic::build_fe_wing(model, o);

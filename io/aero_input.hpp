@@ -39,6 +39,18 @@ struct LcoInput {
   double perturbation = 1e-3;
   std::vector<double> speeds;                  // lco.speeds, else sweep.speeds
   double time_series_speed = 0.0;              // 0: none
+  // method = "harmonic-balance" (docs/lco.md): limit cycles by harmonic balance and continuation
+  // from the Hopf point instead of time marching (aeroelastic/harmonic_balance.hpp, continuation.hpp).
+  bool harmonic_balance = false;
+  int harmonics = 5;                           // 1..25
+  int hb_time_samples = 0;                     // 0: automatic (128)
+  double ds_min = 1e-4, ds_max = 2.0;          // arclength step limits
+  int max_points = 400;
+  double amplitude_reference_mm = 2.0;         // mid-span first harmonic per unit arclength
+  double speed_reference = 0.2;                // m/s per unit arclength
+  std::string stability = "floquet";           // floquet, hill, both, none
+  int floquet_steps = 128;
+  int method_line = 0;                         // line of lco.method (errors about the model)
 };
 
 struct AeroInput {
@@ -54,6 +66,7 @@ struct AeroInput {
   std::string structure_model;            // resolved path; empty: the [wing] beam data
   int structure_modes = 0;                // [structure] modes: FE modes to compute (0: automatic)
   double structure_chord = 0.0;           // [structure] chord: aerodynamic chord (0: the model's)
+  int structure_chord_line = 0;           // its line (errors)
   int structure_stations = 20;            // [structure] stations: beam-props cuts
   int modes_line = 0;                     // line of [modes] (else [structure]): mode-count errors
   std::string modes_source = "beam";
