@@ -85,7 +85,6 @@ int run(const std::string& input, const std::string& out_opt, bool quiet) {
       fe.emplace(io::read_fe_structure(in));
       basis = fe->fe.basis;
       beam_wing = fe->wing;
-      beam_wing.chord = fe->beam.chord;  // BREAK
     } else {
       basis = modal::uniform_beam_basis(in.wing.beam_properties(), in.flap_modes, in.lag_modes, in.torsion_modes,
                                         in.store_in_modes, in.mode_samples);
