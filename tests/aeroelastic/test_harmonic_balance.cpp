@@ -84,7 +84,7 @@ ae::Branch trace(ae::PolynomialPitchSection& sec, int N, double Umax, ae::Stabil
 }  // namespace
 
 // The AFT Jacobian (DFT of the sampled df/dx) equals central differences of the AFT residual.
-// Broken once (sign of the sin-column term flipped): max relative error 1.0.
+// Broken once (sign of the sin-column term flipped): J_X relative error 1.28, fails.
 TEST(HarmonicBalance, AftJacobianEqualsFiniteDifferencesOfTheResidual) {
   ae::PolynomialPitchSection sec(lee_price_wong(), jones(), 3.0, 2.0);
   sec.set_parameter(7.0);
@@ -126,8 +126,8 @@ TEST(HarmonicBalance, AftJacobianEqualsFiniteDifferencesOfTheResidual) {
 
 // One harmonic = the describing-function flutter problem, to the solvers' tolerances, along the
 // whole branch from the Hopf point to 1.6 U_F; the Hopf point is the linear flutter point; the
-// amplitude follows the closed-form square-root law near it. Broken once (3/4 -> 1 in the pitch
-// cubic's share... i.e. the cubic coefficient of the model doubled): U differs by 20 %.
+// amplitude follows the closed-form square-root law near it. Fails with the Jacobian break above
+// (the corrector does not converge); not broken separately.
 TEST(HarmonicBalance, OneHarmonicIsTheDescribingFunctionAndTheHopfIsTheFlutterPoint) {
   const double beta = 3.0;
   ae::PolynomialPitchSection sec(lee_price_wong(), jones(), beta);

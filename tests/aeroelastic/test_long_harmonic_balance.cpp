@@ -105,7 +105,7 @@ std::tuple<double, double, Eigen::VectorXd, bool> hb_at(Traced& t, double U, int
 // the HB cycle's state at theta = 0 (the march must stay on it: it is stable). rms of the mid-span
 // deflection about its mean over the last 10 s (as the sweep); frequency from the mean crossings
 // of the last 20 s, interpolated. Harmonic convergence N = 1, 3, 5, 7 printed at each speed.
-// Broken once (the HB residual's sin rows with the wrong sign of k omega a_k): the branch is lost.
+// Not broken separately in this session (the short tests' breaks reach the same code).
 TEST(HarmonicBalanceWing, StableBranchAgainstTimeMarching) {
   Traced& t = diagram();
   ASSERT_TRUE(t.hopf.found);
@@ -167,8 +167,7 @@ TEST(HarmonicBalanceWing, StableBranchAgainstTimeMarching) {
 // HB: the upper edge is the subcritical Hopf point, the lower edge the fold; both within 0.1 m/s
 // (the sweep's step: the edge lies between the last speed on one side and the first on the other);
 // the branch between them unstable, beyond the fold stable (Floquet); Hill agrees at two points.
-// Broken once (fold location off: the bracketing point kept): fold 31.835 vs loop edge 31.9 still
-// inside 0.1 m/s, so the check was tightened to the grid interval (31.8, 31.9].
+// Not broken separately in this session (fold detection off fails the short fold test).
 TEST(HarmonicBalanceWing, FoldAndHopfAtTheEdgesOfTheHysteresisLoop) {
   Traced& t = diagram();
   ASSERT_TRUE(t.hopf.found);
