@@ -16,6 +16,8 @@
 #include "io/atomic_file.hpp"
 #include "io/design_output.hpp"
 #include "io/model_input.hpp"
+#include "io/model_rewrite.hpp"
+#include "io/param_range.hpp"
 #include "io/toml_util.hpp"
 
 namespace {
@@ -33,19 +35,8 @@ struct DesignArgs {
   bool evaluate_only = false;
 };
 
-std::string trim(std::string s) {
-  while (!s.empty() && std::isspace((unsigned char)s.back())) s.pop_back();
-  size_t i = 0;
-  while (i < s.size() && std::isspace((unsigned char)s[i])) ++i;
-  return s.substr(i);
-}
-
-bool parse_double(const std::string& s, double& v) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(v);
-}
+std::string trim(std::string s) { return io::trimmed(std::move(s)); }
+bool parse_double(const std::string& s, double& v) { return io::parse_number(s, v); }
 
 // "A=B" split at the first '='; InputError naming the option otherwise.
 std::pair<std::string, std::string> split_eq(const std::string& s, const std::string& option, const std::string& file,
@@ -62,12 +53,7 @@ double number(const std::string& s, const std::string& what, const std::string& 
 }
 
 std::pair<double, double> range(const std::string& s, const std::string& what, const std::string& file, int line) {
-  const auto colon = s.find(':');
-  if (colon == std::string::npos) throw InputError(file, line, what + ": the range is LO:HI with two numbers");
-  const double lo = number(trim(s.substr(0, colon)), what + " LO", file, line);
-  const double hi = number(trim(s.substr(colon + 1)), what + " HI", file, line);
-  if (!(lo < hi)) throw InputError(file, line, what + ": LO must be below HI");
-  return {lo, hi};
+  return io::parse_range(s, what, file, line);
 }
 
 // The numeric value a dotted key holds in the file (entries of arrays of tables by name, group or
@@ -174,11 +160,13 @@ int run_design(const DesignArgs& a) {
   std::vector<calibration::Parameter> params;
   std::set<std::string> seen;
   for (const auto& text : a.params) {
-    const auto [key, value] = split_eq(text, "--param", file, "KEY=LO:HI");
-    const int line = io::override_line(root, key);
+    const io::ParamRange pr = io::parse_param_range(text, root, file);
+    const std::string& key = pr.key;
+    const int line = pr.line;
     calibration::Parameter p;
     p.key = key;
-    std::tie(p.lower, p.upper) = range(value, "--param " + key, file, line);
+    p.lower = pr.lower;
+    p.upper = pr.upper;
     if (!seen.insert(key).second) throw InputError(file, line, "--param " + key + " is given twice");
     {
       toml::table copy = root;  // a numeric key of the model (InputError from apply_override otherwise)
@@ -255,7 +243,7 @@ int run_design(const DesignArgs& a) {
   io::StagedDirectory stage(out);
   io::write_text_atomic(stage.path() / "design.json", io::design_json(report).dump(2) + "\n");
   io::write_text_atomic(stage.path() / "report.html", io::design_html(report));
-  io::write_text_atomic(stage.path() / "designed.toml", io::designed_toml(root, file, designed, out, header.str()));
+  io::write_text_atomic(stage.path() / "designed.toml", io::rewritten_model_toml(root, file, designed, out, header.str()));
   stage.commit();
 
   for (size_t i = 0; i < problem.targets.size(); ++i)

@@ -19,6 +19,7 @@
 #include "io/atomic_file.hpp"
 #include "io/format.hpp"
 #include "io/model_input.hpp"
+#include "io/param_range.hpp"
 #include "io/design_output.hpp"  // write_sweep_contours: design maps of two-key sweeps
 #include "io/plot.hpp"
 #include "io/sweep_output.hpp"
@@ -46,12 +47,7 @@ InputError with_line(const InputError& e, const SourceRef& at) {
   return InputError(SourceRef{e.where().file.empty() ? at.file : e.where().file, at.line}, e.message());
 }
 
-std::string trim(std::string s) {
-  while (!s.empty() && std::isspace((unsigned char)s.back())) s.pop_back();
-  size_t i = 0;
-  while (i < s.size() && std::isspace((unsigned char)s[i])) ++i;
-  return s.substr(i);
-}
+std::string trim(std::string s) { return io::trimmed(std::move(s)); }
 
 // --set KEY=LIST: the key must name a numeric model entry (an unknown one is an input error at the
 // key's line, exit 2, before anything is written); LIST as io/value_list.hpp reads it.

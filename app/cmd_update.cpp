@@ -16,6 +16,8 @@
 #include "io/atomic_file.hpp"
 #include "io/measured_modes.hpp"
 #include "io/model_input.hpp"
+#include "io/model_rewrite.hpp"
+#include "io/param_range.hpp"
 #include "io/toml_util.hpp"
 #include "io/update_output.hpp"
 
@@ -33,20 +35,6 @@ struct UpdateArgs {
   double identifiable_std = 0.5;
   double min_mac = 0.5;
 };
-
-std::string trim(std::string s) {
-  while (!s.empty() && std::isspace((unsigned char)s.back())) s.pop_back();
-  size_t i = 0;
-  while (i < s.size() && std::isspace((unsigned char)s[i])) ++i;
-  return s.substr(i);
-}
-
-bool parse_double(const std::string& s, double& v) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(v);
-}
 
 // The node a dotted key names in the tree (entries of arrays of tables by name, group or 1-based
 // position, as io::apply_override reaches them), or nullptr when it is not in the file.
@@ -80,11 +68,6 @@ const toml::node* find_key(const toml::table& root, const std::string& dotted) {
   return nullptr;
 }
 
-int line_of(const toml::table& root, const std::string& key) {
-  const toml::node* n = find_key(root, key);
-  return n ? int(n->source().begin.line) : 1;
-}
-
 // KEY=VALUE options (--start, --prior, --weight).
 std::map<std::string, double> key_values(const std::vector<std::string>& items, const char* option,
                                          const std::string& file) {
@@ -92,10 +75,10 @@ std::map<std::string, double> key_values(const std::vector<std::string>& items, 
   for (const auto& s : items) {
     const auto eq = s.find('=');
     double v;
-    if (eq == std::string::npos || eq == 0 || !parse_double(trim(s.substr(eq + 1)), v))
+    if (eq == std::string::npos || eq == 0 || !io::parse_number(io::trimmed(s.substr(eq + 1)), v))
       throw InputError(file, 0, std::string(option) + " " + s + ": expected KEY=NUMBER");
-    if (!out.emplace(trim(s.substr(0, eq)), v).second)
-      throw InputError(file, 0, std::string(option) + " " + trim(s.substr(0, eq)) + " is given twice");
+    if (!out.emplace(io::trimmed(s.substr(0, eq)), v).second)
+      throw InputError(file, 0, std::string(option) + " " + io::trimmed(s.substr(0, eq)) + " is given twice");
   }
   return out;
 }
@@ -116,18 +99,12 @@ int run_update(const UpdateArgs& a) {
   std::vector<calibration::Parameter> params;
   std::set<std::string> seen;
   for (const auto& text : a.params) {
-    const auto eq = text.find('=');
-    if (eq == std::string::npos || eq == 0) throw InputError(a.model, 0, "--param " + text + ": expected KEY=LO:HI");
+    const io::ParamRange pr = io::parse_param_range(text, root, a.model);
     calibration::Parameter p;
-    p.key = trim(text.substr(0, eq));
-    const std::string range = trim(text.substr(eq + 1));
-    const int line = line_of(root, p.key);
-    const auto colon = range.find(':');
-    if (colon == std::string::npos || !parse_double(trim(range.substr(0, colon)), p.lower) ||
-        !parse_double(trim(range.substr(colon + 1)), p.upper))
-      throw InputError(a.model, line, "--param " + text + ": the range is LO:HI with two numbers");
-    if (!(p.lower < p.upper))
-      throw InputError(a.model, line, "--param " + text + ": LO must be below HI");
+    p.key = pr.key;
+    p.lower = pr.lower;
+    p.upper = pr.upper;
+    const int line = pr.line;
     if (!seen.insert(p.key).second) throw InputError(a.model, line, "--param " + p.key + " is given twice");
     try {  // a numeric key of the model (InputError from apply_override otherwise)
       toml::table copy = root;
@@ -251,7 +228,8 @@ int run_update(const UpdateArgs& a) {
   io::StagedDirectory stage(out);
   io::write_text_atomic(stage.path() / "update.json", io::update_json(report).dump(2) + "\n");
   io::write_text_atomic(stage.path() / "report.html", io::update_html(report));
-  io::write_text_atomic(stage.path() / "updated.toml", io::updated_toml(root, a.model, updated, out));
+  io::write_text_atomic(stage.path() / "updated.toml", io::rewritten_model_toml(root, a.model, updated, out,
+                                      "# " + a.model + " updated by halewing update (update.json beside this file)\n"));
   stage.commit();
 
   for (size_t k = 0; k < params.size(); ++k)

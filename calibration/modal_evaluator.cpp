@@ -64,6 +64,9 @@ std::shared_ptr<const ModalPoint> ModalEvaluator::solve(const std::vector<double
 }
 
 FrequencySensitivities ModalEvaluator::sensitivities(const ModalPoint& at) {
+  // The same point again (Ceres may ask for the Jacobian of a point twice; the statistics at the
+  // solution ask once more): the stored result, no builds, no solves.
+  if (last_sensitivities_ && last_sensitivities_->first == at.values) return last_sensitivities_->second;
   const auto t0 = Clock::now();
   const int np = int(parameters_.size());
   const int nm = int(at.result.frequencies_hz.size());
@@ -82,6 +85,7 @@ FrequencySensitivities ModalEvaluator::sensitivities(const ModalPoint& at) {
     std::vector<double> vm = at.values, vp = at.values;
 
     if (methods_[k] == SensitivityMethod::Analytic) {
+      const auto tk = Clock::now();
       const double h = options_.element_step * std::max(std::abs(p), 1e-3 * range);
       // The element derivative needs no solve, so the models may lie a little beyond the bounds;
       // a model that refuses a value there (a positive quantity at 0) gets a one-sided difference.
@@ -103,6 +107,7 @@ FrequencySensitivities ModalEvaluator::sensitivities(const ModalPoint& at) {
         s.method[k] = SensitivityMethod::Analytic;
         s.step_minus[k] = hm;
         s.step_plus[k] = hp;
+        analytic_sensitivity_seconds_ += since(tk);
         continue;
       }
       if (!decide) throw SolverError("parameter " + par.key + " no longer keeps the discretisation (" + why + ")");
@@ -112,13 +117,19 @@ FrequencySensitivities ModalEvaluator::sensitivities(const ModalPoint& at) {
     }
 
     // Finite differences of re-solved models, modes followed by spanwise MAC.
+    // One-sided at a bound; a side with less room than a thousandth of the step (a value that sits on
+    // its bound up to round-off of the scaled variable) is left out rather than differenced over
+    // almost nothing.
     const double h = options_.fd_step * range;
-    const double hm = std::min(h, p - par.lower), hp = std::min(h, par.upper - p);
+    double hm = std::min(h, p - par.lower), hp = std::min(h, par.upper - p);
+    if (hm < 1e-3 * h) hm = 0;
+    if (hp < 1e-3 * h) hp = 0;
+    if (hm == 0 && hp == 0) throw SolverError("parameter " + par.key + ": no room for a finite difference");
     vm[k] = p - hm;
     vp[k] = p + hp;
     std::shared_ptr<const ModalPoint> pm, pp;
-    if (hm > 0) pm = compute(vm);
-    if (hp > 0) pp = compute(vp);
+    if (hm > 0) pm = solve(vm);
+    if (hp > 0) pp = solve(vp);
     std::vector<modal::SpanwiseShape> ref;
     for (const auto& id : at.ids) ref.push_back(id.shape);
     auto frequencies_of = [&](const std::shared_ptr<const ModalPoint>& q) {
@@ -151,6 +162,7 @@ FrequencySensitivities ModalEvaluator::sensitivities(const ModalPoint& at) {
   s.seconds = since(t0);
   sensitivity_seconds_ += s.seconds;
   ++sensitivity_evaluations_;
+  last_sensitivities_ = std::make_pair(at.values, s);
   return s;
 }
 

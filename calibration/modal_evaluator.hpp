@@ -87,6 +87,12 @@ class ModalEvaluator {
   int sensitivity_evaluations() const { return sensitivity_evaluations_; }
   int sensitivity_solves() const { return sensitivity_solves_; }  // of solves(), spent on finite differences
 
+  // Cost of the analytic part alone: the seconds spent in sensitivities() on parameters with the
+  // analytic method (element derivatives and model builds, no solve), summed over the calls, and the
+  // number of those parameters. With the mean solve time this gives the analytic-versus-finite-
+  // difference cost ratio (analytic seconds per call) / (p_analytic x mean solve seconds).
+  double analytic_sensitivity_seconds() const { return analytic_sensitivity_seconds_; }
+
  private:
   std::shared_ptr<const ModalPoint> compute(const std::vector<double>& values);
   void log(const std::string& line) const;
@@ -97,7 +103,8 @@ class ModalEvaluator {
   std::vector<std::shared_ptr<const ModalPoint>> cache_;
   std::vector<SensitivityMethod> methods_;
   int solves_ = 0, sensitivity_evaluations_ = 0, sensitivity_solves_ = 0;
-  double solve_seconds_ = 0, sensitivity_seconds_ = 0;
+  double solve_seconds_ = 0, sensitivity_seconds_ = 0, analytic_sensitivity_seconds_ = 0;
+  std::optional<std::pair<std::vector<double>, FrequencySensitivities>> last_sensitivities_;
 };
 
 }  // namespace halewing::calibration

@@ -316,6 +316,7 @@ UpdateResult update_model(ModalEvaluator& ev, const UpdateTarget& target, const 
   res.sensitivity_solves = ev.sensitivity_solves();
   res.solve_seconds = ev.solve_seconds();
   res.sensitivity_seconds = ev.sensitivity_seconds();
+  res.analytic_sensitivity_seconds = ev.analytic_sensitivity_seconds();
   res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return res;
 }

@@ -84,6 +84,7 @@ struct UpdateResult {
   int sensitivity_evaluations = 0;
   int sensitivity_solves = 0;          // of `solves`, those spent on finite differences
   double seconds = 0, solve_seconds = 0, sensitivity_seconds = 0;
+  double analytic_sensitivity_seconds = 0;  // of sensitivity_seconds, on the analytic parameters
 };
 
 // The measured-to-FE pairing of a solved point (modal/mode_pairing rules).

@@ -31,11 +31,7 @@ nlohmann::json design_json(const DesignReport& r);
 // (every target x every parameter), the starts and the evaluation history.
 std::string design_html(const DesignReport& r);
 
-// The MODEL.toml tree with the design's values set (io::apply_override), a relative [mesh] file
-// rewritten relative to `out_dir`, and a header naming the design run.
-std::string designed_toml(toml::table root, const std::string& model_file,
-                          const std::vector<std::pair<std::string, double>>& values,
-                          const std::filesystem::path& out_dir, const std::string& header);
+// designed.toml: io::rewritten_model_toml (io/model_rewrite.hpp).
 
 // Design maps of a two-key sweep (`halewing sweep --set A=... --set B=...`): one contour figure per
 // core label (1B, 2B, 1C, 1T) of its frequency over (A, B), `contour_f<label>.png` and `.svg` in `dir`.

@@ -2,6 +2,8 @@
 #include "io/update_output.hpp"
 
 #include <cmath>
+#include <algorithm>
+#include <limits>
 #include <sstream>
 
 #include "io/report.hpp"
@@ -141,6 +143,9 @@ json update_json(const UpdateReport& r) {
   const int analytic_solves = res.solves - res.sensitivity_solves;
   const double mean_solve = analytic_solves > 0 ? res.solve_seconds / res.solves : NAN;
   const double per_sens = res.sensitivity_evaluations > 0 ? res.sensitivity_seconds / res.sensitivity_evaluations : NAN;
+  // The analytic parameters alone (a mixed set also differences mesh-changing keys by re-solving).
+  int n_analytic = 0;
+  for (auto m : res.methods) n_analytic += m == calibration::SensitivityMethod::Analytic;
   json j = {
       {"model", r.model_file},
       {"measured", r.measured_file},
@@ -171,7 +176,13 @@ json update_json(const UpdateReport& r) {
         {"sensitivity_evaluations", res.sensitivity_evaluations},
         {"sensitivity_seconds", res.sensitivity_seconds},
         {"sensitivity_solves", res.sensitivity_solves},
-        {"sensitivity_cost_over_p_solves", num(per_sens / (n * mean_solve))}}},
+        {"sensitivity_cost_over_p_solves", num(per_sens / (n * mean_solve))},
+        {"analytic_parameters", n_analytic},
+        {"analytic_sensitivity_seconds", res.analytic_sensitivity_seconds},
+        {"analytic_cost_over_solves",
+         num(n_analytic > 0 ? res.analytic_sensitivity_seconds / std::max(1, res.sensitivity_evaluations) /
+                                  (n_analytic * mean_solve)
+                            : std::numeric_limits<double>::quiet_NaN())}}},
       {"warnings", update_warnings(r)},
       {"notes", r.notes}};
   return j;
@@ -283,21 +294,6 @@ std::string update_html(const UpdateReport& r) {
     rep.sections.push_back(s);
   }
   return report_html(rep);
-}
-
-std::string updated_toml(toml::table root, const std::string& model_file,
-                         const std::vector<std::pair<std::string, double>>& values, const std::filesystem::path& out_dir) {
-  namespace fs = std::filesystem;
-  for (const auto& [k, v] : values) apply_override(root, model_file, k, v);
-  if (toml::table* mesh = root["mesh"].as_table())
-    if (auto f = (*mesh)["file"].value<std::string>(); f && fs::path(*f).is_relative()) {
-      const fs::path target = fs::absolute(fs::path(model_file).parent_path() / *f).lexically_normal();
-      const fs::path rel = target.lexically_relative(fs::absolute(out_dir).lexically_normal());
-      mesh->insert_or_assign("file", rel.empty() ? target.string() : rel.string());
-    }
-  std::ostringstream os;
-  os << "# " << model_file << " updated by halewing update (update.json beside this file)\n" << root << "\n";
-  return os.str();
 }
 
 }  // namespace halewing::io

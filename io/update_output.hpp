@@ -29,11 +29,7 @@ nlohmann::json update_json(const UpdateReport& r);
 // iteration history, correlation and normalised sensitivity matrices, singular values.
 std::string update_html(const UpdateReport& r);
 
-// The original MODEL.toml tree with the updated values set (io::apply_override), and a relative
-// [mesh] file rewritten relative to `out_dir` so that the written file still finds its mesh.
-std::string updated_toml(toml::table root, const std::string& model_file,
-                         const std::vector<std::pair<std::string, double>>& values,
-                         const std::filesystem::path& out_dir);
+// updated.toml: io::rewritten_model_toml (io/model_rewrite.hpp).
 
 // The plain warning for each unidentifiable group (also in update.json `warnings`).
 std::vector<std::string> update_warnings(const UpdateReport& r);
