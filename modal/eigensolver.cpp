@@ -13,6 +13,7 @@
 #include <string>
 #include <cmath>
 #include <functional>
+#include <numbers>
 #include <numeric>
 
 #include "fem/errors.hpp"
@@ -147,6 +148,35 @@ class CholmodShiftInvert {
   cholmod_factor* L_ = nullptr;
   mutable cholmod_dense* Y_ = nullptr;  // cholmod_solve2 workspace
   mutable cholmod_dense* E_ = nullptr;
+};
+
+// (K - sigma M)^{-1} restricted to the M-orthogonal complement of a block X of M-orthonormal
+// eigenvectors: y = P op(P^T w), P = I - X X^T M, for Spectra's generalized shift-invert mode (which
+// passes w = M x). Its dominant eigenvalue is 1/(lambda - sigma) of the lowest eigenpair not in X.
+// Lanczos from one start vector spans one direction of each eigenspace (exactly so in exact
+// arithmetic): the second member of a degenerate pair enters only through round-off and can be
+// missing when the wanted Ritz values converge. Run on this operator, Lanczos finds such a member.
+class DeflatedShiftInvert {
+ public:
+  using Scalar = double;
+  DeflatedShiftInvert(const CholmodShiftInvert& op, const Eigen::MatrixXd& X, const Eigen::MatrixXd& MX)
+      : op_(op), X_(X), MX_(MX), w_(X.rows()) {}
+  Eigen::Index rows() const { return op_.rows(); }
+  Eigen::Index cols() const { return op_.cols(); }
+  void set_shift(double) {}  // the factorization of K - sigma M exists already
+  void perform_op(const double* x_in, double* y_out) const {
+    Eigen::Map<const Eigen::VectorXd> w(x_in, rows());
+    Eigen::Map<Eigen::VectorXd> y(y_out, rows());
+    w_ = w - MX_ * (X_.transpose() * w);
+    op_.perform_op(w_.data(), y_out);
+    y -= X_ * (MX_.transpose() * y);
+  }
+
+ private:
+  const CholmodShiftInvert& op_;
+  const Eigen::MatrixXd& X_;
+  const Eigen::MatrixXd& MX_;
+  mutable Eigen::VectorXd w_;
 };
 
 // r = K x - lambda M x accumulated in extended precision from the stored lower triangles. In double,
@@ -329,7 +359,13 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
   // after 100 without convergence, a shift that dominates (|sigma| nu > 0.5) is reported at once.
   // Free models also have |sigma| nu = 1 (rigid modes at lambda = 0) but converge in a few restarts.
   const int first_budget = std::min(s.max_iterations, 100);
-  eigs.init();
+  if (s.start_vector.size() == n)
+    eigs.init(s.start_vector.data());
+  else if (s.start_vector.size() != 0)
+    throw std::invalid_argument("EigenSettings::start_vector has " + std::to_string(s.start_vector.size()) +
+                                " entries for " + std::to_string(n) + " DOFs");
+  else
+    eigs.init();
   int nconv = int(eigs.compute(Spectra::SortRule::LargestMagn, first_budget, s.tolerance));
   const bool converged_first = eigs.info() == Spectra::CompInfo::Successful && nconv >= nev;
   if (!converged_first && std::abs(s.sigma) * nu > 0.5) {
@@ -338,7 +374,7 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
                   "Lanczos did not converge: %d of %d modes after %d restarts; the shift (sigma = %.3g, "
                   "shift_hz = %.3g) dominates the lowest eigenvalues: choose shift_hz near or below the "
                   "lowest frequency of interest",
-                  nconv, nev, int(eigs.num_iterations()), s.sigma, std::sqrt(std::abs(s.sigma)) / (2 * M_PI));
+                  nconv, nev, int(eigs.num_iterations()), s.sigma, std::sqrt(std::abs(s.sigma)) / (2 * std::numbers::pi));
     throw SolverError(buf);
   }
   if (!converged_first && s.max_iterations > first_budget) {
@@ -353,19 +389,23 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
   // step of inverse iteration damps those components by (lambda - sigma)/(lambda_high - sigma),
   // then Rayleigh-Ritz on the refined block restores the eigenpairs (residuals ~1e-12).
   r.vectors = eigs.eigenvectors();
-  for (int pass = 0; pass < s.refinement_steps; ++pass) {
-    const Eigen::MatrixXd& X = r.vectors;
-    const Eigen::MatrixXd MX = M.selfadjointView<Eigen::Lower>() * X;
-    const Eigen::MatrixXd Y = op.solve(MX);
-    const Eigen::MatrixXd Kp = Y.transpose() * (K.selfadjointView<Eigen::Lower>() * Y);
-    const Eigen::MatrixXd Mp = Y.transpose() * (M.selfadjointView<Eigen::Lower>() * Y);
-    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ritz(0.5 * (Kp + Kp.transpose()),
-                                                                   0.5 * (Mp + Mp.transpose()));
-    if (ritz.info() != Eigen::Success) throw SolverError("Rayleigh-Ritz refinement failed");
-    r.eigenvalues = ritz.eigenvalues();
-    r.vectors = Y * ritz.eigenvectors();
-  }
-  if (s.refinement_steps == 0) {  // Spectra returns descending eigenvalues: sort before truncating
+  // Rayleigh-Ritz on the block after `passes` steps of inverse iteration; eigenvalues ascending.
+  auto refine = [&](int passes) {
+    for (int pass = 0; pass < passes; ++pass) {
+      const Eigen::MatrixXd& X = r.vectors;
+      const Eigen::MatrixXd MX = M.selfadjointView<Eigen::Lower>() * X;
+      const Eigen::MatrixXd Y = op.solve(MX);
+      const Eigen::MatrixXd Kp = Y.transpose() * (K.selfadjointView<Eigen::Lower>() * Y);
+      const Eigen::MatrixXd Mp = Y.transpose() * (M.selfadjointView<Eigen::Lower>() * Y);
+      Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ritz(0.5 * (Kp + Kp.transpose()),
+                                                                     0.5 * (Mp + Mp.transpose()));
+      if (ritz.info() != Eigen::Success) throw SolverError("Rayleigh-Ritz refinement failed");
+      r.eigenvalues = ritz.eigenvalues();
+      r.vectors = Y * ritz.eigenvectors();
+    }
+  };
+  refine(s.refinement_steps);
+  if (s.refinement_steps == 0) {  // Spectra returns descending eigenvalues: sort
     // Spectra's lambda = sigma + 1/nu' of the scaled operator: lambda - sigma is scale times that.
     Eigen::VectorXd lam = (s.sigma + op.scale * (eigs.eigenvalues().array() - s.sigma)).matrix();
     std::vector<int> order(lam.size());
@@ -379,6 +419,42 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
     }
     r.vectors = std::move(X);
   }
+  // Completeness: is an eigenvalue at or below the highest requested one missing from the block (the
+  // second member of a degenerate pair, see DeflatedShiftInvert)? Lanczos on the deflated operator
+  // finds the lowest eigenpairs outside the block; those inside the requested window join the block,
+  // and one refinement pass restores the eigenpairs of the enlarged block. Repeated for triples.
+  const auto t_check = Clock::now();
+  const int applications_before_check = op.applications;
+  if (s.completeness_check) {
+    for (int round = 0; round < 4; ++round) {
+      const int nb = int(r.vectors.cols());
+      if (nb + 3 > n) break;
+      const Eigen::MatrixXd X = r.vectors;
+      const Eigen::MatrixXd MX = M.selfadjointView<Eigen::Lower>() * X;
+      DeflatedShiftInvert dop(op, X, MX);
+      const int k = 2, kcv = std::min(n - nb, 20);
+      if (kcv <= k) break;
+      Spectra::SymGEigsShiftSolver<DeflatedShiftInvert, decltype(bop), Spectra::GEigsMode::ShiftInvert> check(
+          dop, bop, k, kcv, s.sigma);
+      check.init();
+      const int found = int(check.compute(Spectra::SortRule::LargestMagn, 100, 1e-8));
+      if (found < 1) break;
+      const Eigen::VectorXd lam = (s.sigma + op.scale * (check.eigenvalues().array() - s.sigma)).matrix();
+      const double last = r.eigenvalues(s.modes - 1);
+      std::vector<int> inside;
+      for (int q = 0; q < int(lam.size()); ++q)
+        if (lam(q) <= last + 1e-8 * std::abs(last - s.sigma)) inside.push_back(q);
+      if (inside.empty()) break;
+      Eigen::MatrixXd Z(X.rows(), nb + int(inside.size()));
+      Z.leftCols(nb) = X;
+      for (size_t q = 0; q < inside.size(); ++q) Z.col(nb + q) = check.eigenvectors().col(inside[q]);
+      r.vectors = std::move(Z);
+      r.modes_recovered += int(inside.size());
+      refine(1);
+    }
+  }
+  const double check_seconds = seconds_since(t_check);
+  const int check_applications = op.applications - applications_before_check;
   // Rayleigh-Ritz eigenvalues are ascending: keep the requested lowest modes, drop the guards.
   r.eigenvalues.conservativeResize(s.modes);
   r.vectors.conservativeResize(Eigen::NoChange, s.modes);
@@ -409,10 +485,10 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
     std::fprintf(stderr,
                  "profile: n %d, nnz(K lower) %ld, nnz(L) %.0f, factor flops %.3g; ordering+symbolic %.3f s, "
                  "numeric %.3f s; Lanczos ncv %d, %d restarts, %d solves in all; Lanczos+refinement %.3f s, "
-                 "eigensolve %.3f s\n",
+                 "eigensolve %.3f s; completeness check %.3f s, %d solves, %d modes recovered\n",
                  n, long(K.nonZeros()), op.factor_nonzeros, op.factor_flops, op.ordering_seconds,
                  op.factor_seconds - op.ordering_seconds, ncv, r.iterations, op.applications, lanczos_seconds,
-                 r.eigensolve_seconds);
+                 r.eigensolve_seconds, check_seconds, check_applications, r.modes_recovered);
   return r;
 }
 

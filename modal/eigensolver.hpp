@@ -21,6 +21,14 @@ struct EigenSettings {
   int subspace = 0;                  // Lanczos basis size; 0 = automatic (max(2 modes + 1, 20))
   int refinement_steps = 2;          // inverse-iteration + Rayleigh-Ritz passes after Lanczos
   int dense_below = 150;             // dense solve for tiny systems (Spectra needs modes < n)
+  // After Lanczos, a second short Lanczos run on the operator deflated by the modes found looks for
+  // an eigenpair at or below the highest requested one that the first run missed (the second member
+  // of a degenerate pair: a one-vector Krylov space holds one direction per eigenspace) and adds it.
+  bool completeness_check = true;
+  // Start vector of the first Lanczos run (length n), empty for Spectra's pseudo-random one. A warm
+  // start from a neighbouring solve, or a test that makes an eigenvector invisible to Lanczos (a start
+  // vector with no component along it, on a pencil whose solves keep that component exactly zero).
+  Eigen::VectorXd start_vector;
 };
 
 struct EigenResult {
@@ -38,7 +46,8 @@ struct EigenResult {
   Eigen::VectorXd roundoff_levels;
   double orthogonality_error = 0.0;  // max |X^T M X - I|
   int iterations = 0;
-  int operator_applications = 0;
+  int operator_applications = 0;  // solves with the factorization, the completeness check included
+  int modes_recovered = 0;        // eigenpairs the completeness check added (missed by Lanczos)
   double factorization_seconds = 0.0;
   double eigensolve_seconds = 0.0;
 };

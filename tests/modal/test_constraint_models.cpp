@@ -555,14 +555,14 @@ fem::Model two_blocks(bool whole, int n = 4) {
 // converged far below the 0.5 % tolerance. Measured (Hz), tied / whole 8x4x4 / whole 16x8x8:
 //   1 718.774 718.309 717.788 (+0.14 %)   2, 3 820.833 820.894 820.585 (+0.03 %, a y-z pair)
 //   4 1234.806 1234.916 1234.882 (-0.01 %)   5, 6 1373.007 1372.614 1371.478 (+0.11 %, a pair)
-// 16 modes are asked for although 12 are compared: with exactly 12, the y-z pair 5, 6 sits at the
-// edge of the window and the eigensolver now and then returned only one of its members (the 12th
-// mode came out as 1429.57 Hz, the 13th, in one of three runs of the 16x8x8 block): a solver
-// weakness reported in docs/verification-constraints.md, kept out of this tie check.
+// Exactly 12 modes: the y-z pair 5, 6 sits at the edge of the window. Before the eigensolver's
+// completeness check (modal/eigensolver.hpp) it now and then returned only one of its members (the
+// 12th mode came out as 1429.57 Hz, the 13th, in one of three runs of the 16x8x8 block), and this
+// test asked for 16 modes to stay clear of it.
 TEST(ConstraintModels, TiedHalfBlocksEqualWholeBlock) {
-  const FreeFree tied = free_free(two_blocks(false), 16);
-  const FreeFree ref = free_free(two_blocks(true, 8), 16);
-  const FreeFree mid = free_free(two_blocks(true, 4), 16);
+  const FreeFree tied = free_free(two_blocks(false), 12);
+  const FreeFree ref = free_free(two_blocks(true, 8), 12);
+  const FreeFree mid = free_free(two_blocks(true, 4), 12);
   EXPECT_EQ(tied.below, 6);
   EXPECT_EQ(ref.below, 6);
   for (int k = 6; k < 12; ++k) {

@@ -1,8 +1,11 @@
 // Shift-invert eigensolver against closed-form spring-mass chains and the dense solver.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
+#include <vector>
 
 #include "fem/errors.hpp"
 #include "modal/eigensolver.hpp"
@@ -143,4 +146,69 @@ TEST(Eigensolver, DenseSolveDropsMasslessDofsAndRefusesEmptyOnes) {
   K.coeffRef(11, 10) = 0.0;
   K.coeffRef(10, 9) = 0.0;
   EXPECT_THROW(solve_lowest_modes(K, M, s), halewing::SolverError);
+}
+
+namespace {
+// K = diag(values), M = I: the eigenvalues are `values`, the eigenvectors unit vectors. A repeated
+// value is an exactly degenerate eigenspace, and on a diagonal pencil every Lanczos vector keeps the
+// start vector's direction inside it up to round-off: the case a one-vector Krylov method misses.
+EigenResult solve_diagonal(const std::vector<double>& values, int modes, bool check,
+                           const Eigen::VectorXd& start = {}) {
+  const int n = int(values.size());
+  SpMat K(n, n), M(n, n);
+  std::vector<Eigen::Triplet<double>> tk, tm;
+  for (int i = 0; i < n; ++i) {
+    tk.emplace_back(i, i, values[i]);
+    tm.emplace_back(i, i, 1.0);
+  }
+  K.setFromTriplets(tk.begin(), tk.end());
+  M.setFromTriplets(tm.begin(), tm.end());
+  EigenSettings s;
+  s.modes = modes;
+  s.sigma = -1.0;
+  s.completeness_check = check;
+  s.start_vector = start;
+  return solve_lowest_modes(K, M, s);
+}
+}  // namespace
+
+// Eigenvalues 100 i^2 (i = 1..400) with the 12th equal to the 11th (a degenerate pair at the edge of
+// a 12-mode window), and a triple at 3..5 inside it, in a shuffled DOF order: the 12 lowest are
+// returned whole, each member once (the eigenvectors are M-orthonormal, so the pair is two modes).
+TEST(Eigensolver, DegenerateEigenspacesAreReturnedWhole) {
+  std::vector<double> sorted;
+  for (int i = 1; i <= 400; ++i) sorted.push_back(100.0 * i * i);
+  sorted[11] = sorted[10];
+  sorted[3] = sorted[4] = sorted[2];
+  std::vector<double> values = sorted;
+  std::mt19937 rng(7);
+  std::shuffle(values.begin(), values.end(), rng);
+  const EigenResult r = solve_diagonal(values, 12, true);
+  ASSERT_EQ(r.eigenvalues.size(), 12);
+  for (int k = 0; k < 12; ++k) EXPECT_NEAR(r.eigenvalues(k) / sorted[k], 1.0, 1e-10) << "mode " << k + 1;
+  EXPECT_LT(r.orthogonality_error, 1e-10);
+  for (int k = 0; k < 12; ++k) EXPECT_LT(r.residuals(k), 1e-8);
+}
+
+// The case the completeness check exists for, made deterministic: a start vector with no component
+// along one member (DOF j) of the degenerate pair 11 = 12. On a diagonal pencil every solve and every
+// reorthogonalisation keeps that component exactly zero, so Lanczos cannot see the member and returns
+// the 13th eigenvalue as the 12th; the deflated run (its own start vector) finds it.
+TEST(Eigensolver, MemberInvisibleToLanczosIsRecoveredByTheCompletenessCheck) {
+  std::vector<double> values;
+  for (int i = 1; i <= 400; ++i) values.push_back(100.0 * i * i);
+  values[11] = values[10];
+  Eigen::VectorXd start = Eigen::VectorXd::Ones(400);
+  start(11) = 0.0;
+  const EigenResult without = solve_diagonal(values, 12, false, start);
+  ASSERT_EQ(without.eigenvalues.size(), 12);
+  EXPECT_NEAR(without.eigenvalues(11) / values[12], 1.0, 1e-10) << "the member is invisible without the check";
+  EXPECT_EQ(without.modes_recovered, 0);
+  const EigenResult with = solve_diagonal(values, 12, true, start);
+  ASSERT_EQ(with.eigenvalues.size(), 12);
+  for (int k = 0; k < 12; ++k) EXPECT_NEAR(with.eigenvalues(k) / values[k], 1.0, 1e-10) << "mode " << k + 1;
+  EXPECT_EQ(with.modes_recovered, 1);
+  EXPECT_NEAR(std::abs(with.vectors.col(10).squaredNorm() - 1), 0.0, 1e-10);
+  EXPECT_NEAR(with.vectors.block(10, 10, 2, 2).cwiseAbs2().sum(), 2.0, 1e-8);  // the pair spans DOFs 10, 11
+  EXPECT_LT(with.orthogonality_error, 1e-10);
 }
