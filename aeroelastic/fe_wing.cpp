@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 #include <Eigen/Dense>
 
@@ -12,6 +14,12 @@
 
 namespace halewing::aeroelastic {
 namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << std::setprecision(6) << v;
+  return s.str();
+}
 
 // The FE mode shape at one of the labels' stations (modal::spanwise_bins, whole node layers), from
 // the labels' mass-weighted rigid section fit with spanwise slopes (modal::fit_section) about the
@@ -33,6 +41,15 @@ FeWing build_fe_wing(const fem::Model& model, const FeWingOptions& o) {
   FeWing out;
   out.beam = modal::equivalent_beam(model, o.beam);
   const modal::EquivalentBeam& b = out.beam;
+  // Checked before the FE solve. The aeroelastic wing (strips, clamped-root mode fits of
+  // modal/fe_basis, which take the span as the largest x) runs along +x from its root at x = 0.
+  if (std::abs(b.root_x) > 1e-6 * b.span)
+    throw InputError(model.fixes.empty() ? SourceRef{model.source, 0} : model.fixes.front().where,
+                     "the clamped root is at x = " + num(b.root_x) + " m: the aeroelastic wing needs its root at x = 0 "
+                     "(its span, " + num(b.span) + " m here, runs along +x from the root); move the mesh");
+  if (o.chord > 0 && o.chord < b.chord * (1 - 1e-9))
+    throw InputError(o.chord_where, "structure.chord = " + num(o.chord) + " m is narrower than the structure it covers (" +
+                                        num(b.chord) + " m across y in " + model.source + "): the aerodynamic chord is a fairing around it");
 
   const auto t0 = std::chrono::steady_clock::now();
   const int asked = o.flap + o.lag + o.torsion;

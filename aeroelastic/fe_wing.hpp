@@ -36,6 +36,7 @@ struct FeWingOptions {
   int fe_modes = 0;  // FE modes to compute; 0: max([solver] modes, 3 x the modes asked for)
   double damping_flap = 0.0, damping_lag = 0.0, damping_torsion = 0.0;  // modal damping ratios
   double chord = 0.0;  // aerodynamic chord override (0: the structure's y-extent), centred on it
+  SourceRef chord_where;  // where it was given (errors)
   modal::BeamPropsOptions beam;
   SourceRef modes_where;  // where the mode counts were asked for (error messages)
 };
@@ -49,8 +50,10 @@ struct FeWing {
   double fe_seconds = 0.0;                     // modal solve
 };
 
-// InputError: the beam-props errors (no span axis, not a cantilever), or fewer modes of a kind among
-// the computed FE modes than asked for (at options.modes_where).
+// InputError: the beam-props errors (no span axis, not a cantilever); a clamped root away from x = 0
+// (at the model's first [[fix]]: the strips, the mode fits and the root angle take the span from the
+// root at x = 0); an aerodynamic chord narrower than the structure (at options.chord_where); fewer
+// modes of a kind among the computed FE modes than asked for (at options.modes_where).
 FeWing build_fe_wing(const fem::Model& model, const FeWingOptions& options);
 
 }  // namespace halewing::aeroelastic
