@@ -14,7 +14,8 @@
 // threshold. Both onsets must lie at or above the model's own linear flutter speed and within 3 %
 // of it (a supercritical start: no cycle below U_F), and within 3 % of each other; the lowest speed
 // of the down branch (the cycle's existence boundary, free of that lag) within 3 % too. The cycle's
-// rms at the same speeds within 3 % (a stall-limited cycle: both reach the same 9-10 deg).
+// rms at the same speeds within 3 % where both cycles are steady (a stall-limited cycle: both reach
+// the same 9-10 deg; a point just past the onset may still be growing).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -2,7 +2,8 @@
 // examples/flutter/strip_store_fe.toml ([structure]: the FE shell strip with the Duke store) and
 // strip_store_beam.toml (its closed-form uniform-beam twin) as they stand: 200 s per speed, 0.25 m/s
 // from 46.5 to 49 m/s and back down, stall on, Hodges-Dowell coupling off. Same statements and
-// tolerances as the short test (3 %, the issue's; reasoning there).
+// tolerances as the short test (3 %, the issue's; reasoning there; rms compared where both cycles
+// are steady).
 //
 // Then the dissertation's full model, the Hodges-Dowell cubic coupling on (beta = EI_lag - EI_flap
 // from the FE equivalent beam on the FE side, typed on the beam side): both models leave the
