@@ -62,6 +62,7 @@ group = "root"
 dofs = "all"
 [solver]
 modes = 10
+profile = true
 """
 
 
@@ -230,7 +231,7 @@ def wing_msh_model(args, toml, d):
         it = st.get("inertia_torsion", 0.9753e-4)
         out += ["", "[[point_mass]]", f"position = [{span!r}, 0.0, 0.0]", f"mass = {st.get('mass', 0.0417)!r}",
                 f"inertia = [{it!r}, {st.get('inertia_chordwise', 0.0)!r}, {it!r}]", 'attach = "tip"']
-    out += ["", "[solver]", "modes = 10", ""]
+    out += ["", "[solver]", "modes = 10", "profile = true", ""]
     path = os.path.join(d, "wing_msh.toml")
     open(path, "w").write("\n".join(out))
     return path, mesh_s

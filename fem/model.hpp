@@ -61,6 +61,12 @@ struct SolverSettings {
   int modes = 10;
   double shift_hz = 1.0;  // shift sigma = -(2 pi shift_hz)^2 < 0; also handles free-free models
   double tolerance = 1e-10;
+  // Eigensolver controls for benchmarks and studies (MODEL.toml [solver]; docs/usage.md): the
+  // fill-reducing ordering of the Cholesky factor ("metis", "amd", "nesdis", or "best" = CHOLMOD's
+  // own choice), the Lanczos basis size (0 = automatic) and a timing breakdown on stderr.
+  std::string ordering = "metis";
+  int lanczos_vectors = 0;
+  bool profile = false;
 };
 
 struct Model {

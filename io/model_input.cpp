@@ -112,7 +112,8 @@ bool read_solver(const toml::table& root, const std::string& file, fem::SolverSe
   if (!n) return false;
   const toml::table* t = n->as_table();
   if (!t) throw InputError(where(file, *n), "[solver] must be a table");
-  check_keys(*t, file, "solver", {"modes", "shift_hz", "tolerance", "allow_rigid_body_modes"});
+  check_keys(*t, file, "solver",
+             {"modes", "shift_hz", "tolerance", "allow_rigid_body_modes", "ordering", "lanczos_vectors", "profile"});
   s.where = where(file, *t);
   s.modes = get_int(*t, file, "modes", s.modes);
   if (s.modes < 1) throw InputError(where(file, *t->get("modes")), "modes must be at least 1");
@@ -121,6 +122,13 @@ bool read_solver(const toml::table& root, const std::string& file, fem::SolverSe
   s.tolerance = get_number(*t, file, "tolerance", s.tolerance);
   if (!(s.tolerance > 0 && s.tolerance < 1e-2))
     throw InputError(where(file, *t->get("tolerance")), "tolerance must lie in (0, 1e-2)");
+  s.ordering = get_string(*t, file, "ordering", s.ordering);
+  if (s.ordering != "metis" && s.ordering != "amd" && s.ordering != "nesdis" && s.ordering != "best")
+    throw InputError(where(file, *t->get("ordering")), "ordering must be one of \"metis\", \"amd\", \"nesdis\", \"best\"");
+  s.lanczos_vectors = get_int(*t, file, "lanczos_vectors", s.lanczos_vectors);
+  if (s.lanczos_vectors < 0)
+    throw InputError(where(file, *t->get("lanczos_vectors")), "lanczos_vectors must be 0 (automatic) or positive");
+  s.profile = get_bool(*t, file, "profile", s.profile);
   return get_bool(*t, file, "allow_rigid_body_modes", false);
 }
 

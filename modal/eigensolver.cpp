@@ -31,23 +31,23 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 //    do when fem::assemble made them), and freed right after the factorization: no matrix copy is
 //    alive while the factor is;
 //  - the fill-reducing ordering is chosen (METIS nested dissection: see docs/performance.md for the
-//    measurements against AMD; HALEWING_ORDERING=amd|metis|nesdis|best overrides, for benchmarks);
+//    measurements against AMD; EigenSettings::ordering = [solver] ordering chooses another);
 //  - blocks of right-hand sides are solved together (BLAS-3 on the supernodes) with reused workspace.
 class CholmodShiftInvert {
  public:
   using Scalar = double;
-  CholmodShiftInvert(const SpMat& K, const SpMat& M) : K_(K), M_(M) {
+  CholmodShiftInvert(const SpMat& K, const SpMat& M, Ordering ordering) : K_(K), M_(M) {
     cholmod_start(&c_);
     c_.supernodal = CHOLMOD_SUPERNODAL;
     c_.final_ll = 1;
     c_.quick_return_if_not_posdef = 1;
-    std::string ordering = "metis";
-    if (const char* env = std::getenv("HALEWING_ORDERING")) ordering = env;
-    if (ordering == "best") {
+    if (ordering == Ordering::Best) {
       c_.nmethods = 0;  // CHOLMOD's default: AMD, then METIS when AMD's fill is poor
     } else {
       c_.nmethods = 1;
-      c_.method[0].ordering = ordering == "amd" ? CHOLMOD_AMD : ordering == "nesdis" ? CHOLMOD_NESDIS : CHOLMOD_METIS;
+      c_.method[0].ordering = ordering == Ordering::Amd      ? CHOLMOD_AMD
+                              : ordering == Ordering::Nesdis ? CHOLMOD_NESDIS
+                                                             : CHOLMOD_METIS;
     }
   }
   ~CholmodShiftInvert() {
@@ -320,10 +320,9 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
   if (s.modes > n) throw SolverError("more modes requested than free DOFs");
   if (n < s.dense_below || s.modes >= n - 1) return solve_dense(K, M, s.modes);
 
-  CholmodShiftInvert op(K, M);
+  CholmodShiftInvert op(K, M, s.ordering);
   Spectra::SparseSymMatProd<double, Eigen::Lower> bop(M);
-  int subspace = s.subspace;
-  if (const char* env = std::getenv("HALEWING_NCV"); env && subspace <= 0) subspace = std::atoi(env);  // benchmarks
+  const int subspace = s.subspace;
   // Guard modes: Lanczos with nev equal to the request can return one partner of a repeated (or
   // very close) pair and the next mode instead of the other; asking for a few more and keeping the
   // lowest makes the requested set complete.
@@ -481,7 +480,7 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
                     k + 1, r.residuals(k), limit, s.sigma);
       throw SolverError(buf);
     }
-  if (std::getenv("HALEWING_PROFILE"))
+  if (s.profile)
     std::fprintf(stderr,
                  "profile: n %d, nnz(K lower) %ld, nnz(L) %.0f, factor flops %.3g; ordering+symbolic %.3f s, "
                  "numeric %.3f s; Lanczos ncv %d, %d restarts, %d solves in all; Lanczos+refinement %.3f s, "

@@ -10,6 +10,8 @@
 
 namespace halewing::modal {
 
+enum class Ordering { Metis, Amd, Nesdis, Best };  // Best: CHOLMOD tries AMD, then METIS if AMD fills poorly
+
 struct EigenSettings {
   int modes = 10;
   double sigma = -39.47841760435743;  // -(2 pi * 1 Hz)^2
@@ -25,6 +27,8 @@ struct EigenSettings {
   // an eigenpair at or below the highest requested one that the first run missed (the second member
   // of a degenerate pair: a one-vector Krylov space holds one direction per eigenspace) and adds it.
   bool completeness_check = true;
+  Ordering ordering = Ordering::Metis;  // fill-reducing ordering of K - sigma M (docs/performance.md)
+  bool profile = false;                 // print the factorization / Lanczos breakdown on stderr
   // Start vector of the first Lanczos run (length n), empty for Spectra's pseudo-random one. A warm
   // start from a neighbouring solve, or a test that makes an eigenvector invisible to Lanczos (a start
   // vector with no component along it, on a pencil whose solves keep that component exactly zero).

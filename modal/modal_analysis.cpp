@@ -17,6 +17,14 @@ ModalResult run_modal(const fem::Model& model, int modes) {
                                              std::to_string(r.system.dofs.num_reduced) + " free DOFs of the model");
   if (model.solver.shift_hz > 0) s.sigma = -std::pow(2 * std::numbers::pi * model.solver.shift_hz, 2);
   s.tolerance = model.solver.tolerance;
+  s.subspace = model.solver.lanczos_vectors;
+  s.profile = model.solver.profile;
+  const std::string& o = model.solver.ordering;
+  if (o == "metis") s.ordering = Ordering::Metis;
+  else if (o == "amd") s.ordering = Ordering::Amd;
+  else if (o == "nesdis") s.ordering = Ordering::Nesdis;
+  else if (o == "best") s.ordering = Ordering::Best;
+  else throw InputError(model.solver.where, "ordering '" + o + "' is not one of metis, amd, nesdis, best");
   EigenResult e = solve_lowest_modes(r.system.K, r.system.M, s);
   r.factorization_seconds = e.factorization_seconds;
   r.eigensolve_seconds = e.eigensolve_seconds;

@@ -1,0 +1,90 @@
+// MODEL.toml [solver] eigensolver controls (ordering, lanczos_vectors, profile; docs/usage.md),
+// which replaced environment variables read inside the library: the eigenvalues of the strip do not
+// depend on the fill-reducing ordering or the Lanczos basis size beyond their round-off level (the
+// same eigenproblem; the ordering changes the factor's rounding, and a thin shell's eigenvalue is
+// only defined to eps |x|^T |K| |x|, modes.json's eigenvalue_roundoff: 4e-6 relative for 1B here;
+// measured differences 8.7e-8 relative with AMD), the profile line appears only when asked for, and
+// bad values are refused with their line, exit 2, nothing written.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "tests/app/run_halewing.hpp"
+
+namespace fs = std::filesystem;
+using halewing::test::run_halewing;
+using halewing::test::scratch_path;
+using halewing::test::slurp;
+
+namespace {
+const std::string kStrip = HALEWING_SOURCE_DIR "/examples/strip/strip.toml";
+
+// The strip model with `lines` added to its [solver] table (which the example has).
+fs::path variant(const fs::path& dir, const std::string& lines) {
+  std::string t = slurp(kStrip);
+  const auto pos = t.find("[solver]\n");
+  EXPECT_NE(pos, std::string::npos);
+  t.insert(pos + 9, lines);
+  const std::string mesh = "file = \"strip.msh\"";
+  const auto m = t.find(mesh);
+  EXPECT_NE(m, std::string::npos);
+  t.replace(m, mesh.size(), "file = \"" HALEWING_SOURCE_DIR "/examples/strip/strip.msh\"");
+  fs::create_directories(dir);
+  const fs::path p = dir / "strip.toml";
+  std::ofstream(p) << t;
+  return p;
+}
+
+struct Eigenvalue {
+  double value, roundoff;
+};
+std::vector<Eigenvalue> eigenvalues(const fs::path& out) {
+  std::ifstream in(out / "modes.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  std::vector<Eigenvalue> f;
+  for (const auto& m : j["modes"]) f.push_back({m["eigenvalue"].get<double>(), m["eigenvalue_roundoff"].get<double>()});
+  return f;
+}
+}  // namespace
+
+TEST(SolverKeys, OrderingAndBasisSizeLeaveTheFrequenciesAlone) {
+  const fs::path dir = scratch_path("solver-keys");
+  auto r = run_halewing("modes " + kStrip + " --out " + (dir / "ref").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("profile:"), std::string::npos) << "no profile unless asked for";
+  const auto ref = eigenvalues(dir / "ref");
+  ASSERT_GE(ref.size(), 8u);
+  for (const std::string lines : {"ordering = \"amd\"\nprofile = true\n", "ordering = \"best\"\n",
+                                  "ordering = \"nesdis\"\nlanczos_vectors = 40\n"}) {
+    const fs::path m = variant(dir / "m", lines);
+    r = run_halewing("modes " + m.string() + " --out " + (dir / "v").string());
+    ASSERT_EQ(r.status, 0) << lines << r.err;
+    if (lines.find("profile") != std::string::npos) EXPECT_NE(r.err.find("profile: n "), std::string::npos) << r.err;
+    const auto f = eigenvalues(dir / "v");
+    ASSERT_EQ(f.size(), ref.size());
+    for (size_t k = 0; k < f.size(); ++k)
+      EXPECT_NEAR(f[k].value, ref[k].value, ref[k].roundoff + f[k].roundoff) << lines << " mode " << k + 1;
+    fs::remove_all(dir / "v");
+  }
+  fs::remove_all(dir);
+}
+
+TEST(SolverKeys, BadValuesAreRefusedWithTheirLine) {
+  const fs::path dir = scratch_path("solver-keys-bad");
+  for (const auto& [lines, message] : std::vector<std::pair<std::string, std::string>>{
+           {"ordering = \"colamd\"\n", "ordering must be one of"},
+           {"lanczos_vectors = -3\n", "lanczos_vectors must be 0"},
+           {"profile = 1\n", "profile"}}) {
+    const fs::path m = variant(dir / "m", lines);
+    const auto r = run_halewing("modes " + m.string() + " --out " + (dir / "out").string());
+    EXPECT_EQ(r.status, 2) << lines << r.err;
+    EXPECT_NE(r.err.find("error: " + m.string() + ":"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out")) << lines;
+  }
+  fs::remove_all(dir);
+}
