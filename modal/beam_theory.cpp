@@ -7,6 +7,7 @@
 #include <string>
 
 #include "fem/errors.hpp"
+#include "fem/quadrature.hpp"
 
 namespace halewing::modal {
 namespace {
@@ -39,24 +40,14 @@ double bisect(F&& f, double a, double b, double fa) {
   return 0.5 * (a + b);
 }
 
-// Gauss-Legendre nodes/weights on [-1, 1], 10 points.
-constexpr std::array<double, 10> kGaussX = {
-    -0.9739065285171717, -0.8650633666889845, -0.6794095682990244, -0.4333953941292472,
-    -0.1488743389816312, 0.1488743389816312,  0.4333953941292472,  0.6794095682990244,
-    0.8650633666889845,  0.9739065285171717};
-constexpr std::array<double, 10> kGaussW = {
-    0.0666713443086881, 0.1494513491505806, 0.2190863625159820, 0.2692667193099963,
-    0.2955242247147529, 0.2955242247147529, 0.2692667193099963, 0.2190863625159820,
-    0.1494513491505806, 0.0666713443086881};
-
 template <class F>
 double integrate_unit(F&& f, int panels) {
   double s = 0.0;
   const double h = 1.0 / panels;
+  const fem::GaussLegendre& q = fem::gauss_legendre(10);  // the one table, shared with the elements
   for (int p = 0; p < panels; ++p) {
     const double a = p * h;
-    for (size_t g = 0; g < kGaussX.size(); ++g)
-      s += 0.5 * h * kGaussW[g] * f(a + 0.5 * h * (kGaussX[g] + 1.0));
+    for (int g = 0; g < q.n; ++g) s += 0.5 * h * q.w[g] * f(a + 0.5 * h * (q.x[g] + 1.0));
   }
   return s;
 }
