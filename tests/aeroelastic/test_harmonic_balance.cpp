@@ -281,3 +281,108 @@ TEST(HarmonicBalance, HarmonicCountOutOfRangeIsRefused) {
   s.time_samples = 8;  // < 2N + 1
   EXPECT_THROW(s.validate(), std::invalid_argument);
 }
+
+// Beyond 1.5 U_F, and the "other motion" at 2 U_F. A march from the 5-harmonic cycle at 2 U_F shrunk
+// by 20 % went to a cycle at omega 0.546 instead of 0.794. Findings (printed; asserted below):
+//  * the branch from the Hopf point stays stable up to 2 U_F: 15 harmonics, nontrivial |mu| 0.48 at
+//    2 U_F with the trivial multiplier within 4e-3 of 1; with 7 harmonics the cycle stops being a
+//    cycle of the ODE beyond ~1.85 U_F (trivial |mu - 1| > 0.1) and the multiplier nearest 1 is a
+//    spurious "instability" (|mu| 1.8-58): there Floquet judges the truncation, not the cycle;
+//  * the 5-harmonic cycle at 2 U_F is 2 % fast (omega 0.7938 against 0.7779 with 15 harmonics);
+//    marched as it is, it converges to the primary cycle (pitch peak 1.1678 rad, omega 0.7779);
+//  * a second stable cycle coexists at 2 U_F: pitch peak 1.353 rad, plunge 8.7 (2.2 x the
+//    primary's), omega 0.546 - reached from the primary shrunk by 20 % and from a 0.01 rad pitch
+//    disturbance of the equilibrium (which still reaches the primary at 1.95 U_F). It is not a
+//    period doubling (0.546 is not 0.778 / 2) and not a loss of stability of the primary: a
+//    second attractor (the secondary bifurcation that Liu & Dowell 2004, Nonlinear Dyn. 37,
+//    report for this cubic section), whose origin is not traced here.
+// Broken once (variational equations Phi' = -J Phi in floquet.cpp): cycles judged unstable while
+// their trivial multiplier is near 1, the test fails.
+TEST(HarmonicBalance, SectionBeyondOneAndAHalfFlutterSpeedsCoexistingCycleAtTwice) {
+  const double beta = 3.0;
+  ae::PolynomialPitchSection sec(lee_price_wong(), jones(), beta);
+  const double UF = flutter_with_pitch_stiffness(1.0).first;
+  const double U = 2.0 * UF;
+  for (int N : {7, 15}) {
+    const ae::Branch br = trace(sec, N, 2.02 * UF, ae::StabilityMethod::Floquet, 4.0);
+    double next = 1.5;
+    for (const auto& p : br.points) {
+      if (p.parameter < 1.4 * UF) continue;
+      if (p.parameter >= next * UF) {
+        next += 0.1;
+        std::printf("N %2d U/U_F %.4f pitch peak %.4f rad omega %.5f: |mu| max %.4f, trivial |mu - 1| %.1e -> %s\n", N,
+                    p.parameter / UF, p.output_peak, p.omega, p.floquet_max_modulus, p.floquet_trivial_error,
+                    p.stable ? "stable" : "unstable");
+      }
+      if (N == 15) {
+        EXPECT_LT(p.floquet_trivial_error, 1e-2) << "U/U_F " << p.parameter / UF;  // the cycle is a cycle of the ODE
+        EXPECT_TRUE(p.stable) << "U/U_F " << p.parameter / UF << " |mu| " << p.floquet_max_modulus;
+      } else if (!p.stable) {
+        EXPECT_GT(p.floquet_trivial_error, 0.1) << "U/U_F " << p.parameter / UF;  // spurious: the truncated cycle
+      }
+    }
+  }
+  // Time marching at 2 U_F: pitch peak and frequency (zero up-crossings) of the last 800 time units
+  // after 4000.
+  auto march = [&](Eigen::VectorXd x) {
+    sec.set_parameter(U);
+    ae::AutonomousOde ode(sec);
+    ae::IntegratorSettings is;
+    is.dt = 0.01;
+    ae::Integrator integ(ode.size(), is);
+    integ.march(ode, x.data(), 0, 4000, 0.01, nullptr);
+    double pk = 0, hpk = 0, t_first = NAN, t_last = NAN, prev = x(1);
+    int ups = 0;
+    integ.march(ode, x.data(), 0, 800, 0.01, [&](double t, const double* st) {
+      pk = std::max(pk, std::abs(st[1]));
+      hpk = std::max(hpk, std::abs(st[0]));
+      if (t > 0 && prev < 0 && st[1] >= 0) {
+        const double tc = t - 0.01 * st[1] / (st[1] - prev);
+        if (std::isnan(t_first)) t_first = tc;
+        t_last = tc;
+        ++ups;
+      }
+      prev = st[1];
+      return true;
+    });
+    return std::make_tuple(pk, hpk, 2 * kPi * (ups - 1) / (t_last - t_first));
+  };
+  double peak15 = 0, w15 = 0, w5 = 0;
+  Eigen::VectorXd x15;
+  for (int N : {5, 15}) {
+    const ae::Branch br = trace(sec, N, 2.05 * UF, ae::StabilityMethod::None, 4.0);
+    ae::HbSettings hs;
+    hs.harmonics = N;
+    ae::HarmonicBalance hb(sec, hs);
+    size_t best = 0;
+    for (size_t i = 0; i < br.points.size(); ++i)
+      if (std::abs(br.points[i].parameter - U) < std::abs(br.points[best].parameter - U)) best = i;
+    Eigen::VectorXd X = br.points[best].X;
+    double w = br.points[best].omega;
+    sec.set_parameter(U);
+    ASSERT_TRUE(ae::solve_fixed_parameter(hb, X, w, br.hopf.phase_state).converged);
+    const auto [pk, hpk, wm] = march(hb.state_at(X, 0.0));
+    std::printf("2 U_F, %2d harmonics: pitch peak %.4f rad, omega %.5f; marched from it: %.4f rad, plunge %.4f, omega %.5f\n", N,
+                hb.output_peak(X, sec.pitch_output()), w, pk, hpk, wm);
+    if (N == 5) {
+      w5 = w;
+      continue;
+    }
+    peak15 = hb.output_peak(X, sec.pitch_output());
+    w15 = w;
+    x15 = hb.state_at(X, 0.0);
+    EXPECT_NEAR(pk / peak15, 1.0, 0.005);  // the 15-harmonic cycle is the attractor it starts on
+    EXPECT_NEAR(wm / w15, 1.0, 0.001);
+  }
+  std::printf("5 harmonics' frequency error at 2 U_F: %+.2f %%\n", 100 * (w5 / w15 - 1));
+  EXPECT_GT(std::abs(w5 / w15 - 1), 0.005);  // why the old 5-harmonic check stopped at 1.5 U_F
+  x15.head(4) *= 0.8;
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(sec.size());
+  x0(1) = 0.01;
+  for (const auto& [x, what] : {std::pair{x15, "the 15-harmonic cycle x 0.8"}, std::pair{x0, "pitch 0.01 rad"}}) {
+    const auto [pk, hpk, wm] = march(x);
+    std::printf("2 U_F, marched from %s: pitch peak %.4f rad, plunge %.4f, omega %.5f\n", what, pk, hpk, wm);
+    EXPECT_LT(wm / w15, 0.8) << what;  // the second cycle: much slower ...
+    EXPECT_GT(pk / peak15, 1.1) << what;  // ... and larger
+  }
+}
