@@ -34,6 +34,7 @@ struct UpdateArgs {
   double fd_step = 0.01;
   double identifiable_std = 0.5;
   double min_mac = 0.5;
+  double mac_weight = 0;
 };
 
 // The node a dotted key names in the tree (entries of arrays of tables by name, group or 1-based
@@ -149,6 +150,7 @@ int run_update(const UpdateArgs& a) {
   io::UpdateReport report;
   report.model_file = a.model;
   report.measured_file = a.measured;
+  report.mac_weight = a.mac_weight;
   int defaulted = 0;
   for (const auto& s : meas.sensors) target.sensors.push_back({s.position, s.direction});
   target.measured.sensors = int(meas.sensors.size());
@@ -181,10 +183,17 @@ int run_update(const UpdateArgs& a) {
     report.notes.push_back(std::to_string(defaulted) + " measured mode(s) without std_hz: " +
                            std::to_string(a.default_std_percent) + " % of the frequency assumed (--default-std)");
   const int n_prior = int(std::count_if(params.begin(), params.end(), [](const auto& p) { return p.prior_std.has_value(); }));
-  if (int(params.size()) > int(meas.modes.size()) + n_prior)
+  if (!(a.mac_weight >= 0)) throw InputError(a.measured, 0, "--mac-weight must be >= 0");
+  int n_shapes = 0;
+  for (const auto& m : meas.modes) n_shapes += !m.shape.empty();
+  if (a.mac_weight > 0 && n_shapes == 0)
+    throw InputError(a.measured, 1, "--mac-weight needs measured shapes ([[sensor]] and a shape in [[mode]])");
+  const int n_mac = a.mac_weight > 0 ? n_shapes : 0;
+  if (int(params.size()) > int(meas.modes.size()) + n_mac + n_prior)
     throw InputError(a.measured, 1, std::to_string(params.size()) + " parameters but only " +
-                                        std::to_string(meas.modes.size()) +
-                                        " measured frequencies: give fewer parameters or a prior (--prior KEY=STD)");
+                                        std::to_string(meas.modes.size()) + " measured frequencies" +
+                                        (n_mac ? " and " + std::to_string(n_mac) + " MAC values" : "") +
+                                        ": give fewer parameters or a prior (--prior KEY=STD)");
 
   // --- The engine -------------------------------------------------------------------------------
   calibration::EvaluatorOptions eo;
@@ -207,6 +216,8 @@ int run_update(const UpdateArgs& a) {
   uo.max_iterations = a.max_iterations;
   uo.identifiable_std = a.identifiable_std;
   uo.pairing.min_mac = a.min_mac;
+  uo.mac_weight = a.mac_weight;
+  uo.mac_fd_step = a.fd_step;
   uo.log = eo.log;
   // The start must solve (a bad model is an input error) and every measured mode must find a partner.
   {
@@ -265,6 +276,8 @@ halewing::app::CommandRegistrar reg("update", [](CLI::App& parent) {
   cmd->add_option("--identifiable-std", args->identifiable_std,
                   "flag a parameter combination the data pin to no better than this relative std (default 0.5)");
   cmd->add_option("--min-mac", args->min_mac, "smallest MAC of a shape pairing (default 0.5)");
+  cmd->add_option("--mac-weight", args->mac_weight,
+                  "W: add a residual sqrt(W) (1 - MAC) per measured shape (default 0: frequencies only)");
   cmd->add_option("--out", args->out, "output directory (default out/<name>-update)");
   cmd->callback([args] { halewing::app::set_exit_code(run_update(*args)); });
 });

@@ -16,7 +16,7 @@ START=$(date +%s.%N)
   --param balsa.E=1.5e9:6.0e9 --param ribs.thickness=0.79e-3:2.38e-3 --param spar.thickness=1.14e-3:1.40e-3 \
   --param spar.notch_length=6.35e-3:25.4e-3 --param store.inertia_torsion=0.78e-4:1.17e-4 \
   --prior balsa.E=1.1e9 --prior ribs.thickness=0.4e-3 --prior spar.thickness=0.065e-3 \
-  --prior spar.notch_length=4.8e-3 --prior store.inertia_torsion=0.1e-4 --max-iterations 10 \
+  --prior spar.notch_length=4.8e-3 --prior store.inertia_torsion=0.1e-4 --max-iterations 4 \
   --out "$OUT/update" || echo "update exit status $?"
 END=$(date +%s.%N)
 echo "update wall $(echo "$END - $START" | bc) s"

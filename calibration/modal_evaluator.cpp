@@ -15,7 +15,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-constexpr size_t kCacheSize = 4;
+constexpr size_t kCacheSize = 12;  // a point, its finite-difference neighbours and the candidate
 
 std::string fmt(double v) {
   char b[32];

@@ -27,6 +27,19 @@ struct Problem {
   std::vector<double> scale;        // p = scale * x
   std::vector<double> prior_rows;   // parameter index of each prior residual
   int data_rows = 0;
+  std::vector<int> mac_rows;        // measured index of each 1 - MAC residual (after the data rows)
+  int mac_solves = 0;
+  std::vector<double> mac_jac_at, mac_jac;  // the MAC rows' Jacobian of the last point (Ceres may ask twice)
+
+  // sqrt(W) (1 - MAC) of measured mode i at `values` (re-paired there); NaN when it loses its pair.
+  double mac_residual(const std::vector<double>& values, int i) {
+    const int before = ev.solves();
+    const auto pt = ev.solve(values);
+    mac_solves += ev.solves() - before;
+    const auto pairs = pair_with_measured(*pt, target, options.pairing);
+    if (pairs[i].fe < 0 || !std::isfinite(pairs[i].mac)) return kNaN;
+    return std::sqrt(options.mac_weight) * (1 - pairs[i].mac);
+  }
   std::string last_failure;
 
   std::vector<double> values(const double* x) const {
@@ -50,20 +63,57 @@ struct Problem {
         }
         r[i] = std::sqrt(target.weight[i]) * (pairs[i].fe_hz - target.measured.modes[i].frequency_hz) / target.std_hz[i];
       }
+      const int nmac = int(mac_rows.size());
+      for (int q = 0; q < nmac; ++q) {
+        const int i = mac_rows[q];
+        if (!std::isfinite(pairs[i].mac)) {
+          last_failure = "measured mode " + std::to_string(i + 1) + " has no MAC with its partner";
+          return false;
+        }
+        r[data_rows + q] = std::sqrt(options.mac_weight) * (1 - pairs[i].mac);
+      }
       for (size_t q = 0; q < prior_rows.size(); ++q) {
         const int k = int(prior_rows[q]);
         const Parameter& par = ev.parameters()[k];
-        r[data_rows + q] = (p[k] - par.start) / *par.prior_std;
+        r[data_rows + nmac + q] = (p[k] - par.start) / *par.prior_std;
       }
       if (jac) {
         const FrequencySensitivities s = ev.sensitivities(*pt);
         for (int i = 0; i < data_rows; ++i)
           for (int k = 0; k < n; ++k)
             jac[i * n + k] = std::sqrt(target.weight[i]) * s.df_dp(pairs[i].fe, k) / target.std_hz[i] * scale[k];
+        // MAC rows: central differences of re-solved models (one-sided at a bound).
+        const bool again = nmac > 0 && mac_jac_at == p;
+        if (again)
+          for (int q = 0; q < nmac * n; ++q) jac[data_rows * n + q] = mac_jac[q];
+        for (int k = 0; k < n && nmac > 0 && !again; ++k) {
+          const Parameter& par = ev.parameters()[k];
+          const double h = options.mac_fd_step * (par.upper - par.lower);
+          double hm = std::min(h, p[k] - par.lower), hp = std::min(h, par.upper - p[k]);
+          if (hm < 1e-3 * h) hm = 0;
+          if (hp < 1e-3 * h) hp = 0;
+          std::vector<double> vm = p, vp = p;
+          vm[k] -= hm;
+          vp[k] += hp;
+          for (int q = 0; q < nmac; ++q) {
+            const double rm = hm > 0 ? mac_residual(vm, mac_rows[q]) : r[data_rows + q];
+            const double rp = hp > 0 ? mac_residual(vp, mac_rows[q]) : r[data_rows + q];
+            if (!std::isfinite(rm) || !std::isfinite(rp) || hm + hp <= 0) {
+              last_failure = "measured mode " + std::to_string(mac_rows[q] + 1) +
+                             " loses its partner in the MAC finite difference of " + par.key;
+              return false;
+            }
+            jac[(data_rows + q) * n + k] = (rp - rm) / (hm + hp) * scale[k];
+          }
+        }
+        if (nmac > 0 && !again) {
+          mac_jac_at = p;
+          mac_jac.assign(jac + data_rows * n, jac + (data_rows + nmac) * n);
+        }
         for (size_t q = 0; q < prior_rows.size(); ++q)
           for (int k = 0; k < n; ++k) {
             const Parameter& par = ev.parameters()[k];
-            jac[(data_rows + q) * n + k] = int(prior_rows[q]) == k ? scale[k] / *par.prior_std : 0.0;
+            jac[(data_rows + nmac + q) * n + k] = int(prior_rows[q]) == k ? scale[k] / *par.prior_std : 0.0;
           }
       }
       return true;
@@ -158,7 +208,11 @@ UpdateResult update_model(ModalEvaluator& ev, const UpdateTarget& target, const 
     if (!(target.std_hz[i] > 0) || !(target.weight[i] > 0))
       throw std::invalid_argument("update_model: std_hz and weights must be positive");
 
-  Problem pb{ev, target, options, {}, {}, m, {}};
+  Problem pb{ev, target, options, {}, {}, m, {}, 0, {}};
+  if (!(options.mac_weight >= 0)) throw std::invalid_argument("update_model: mac_weight must be >= 0");
+  if (options.mac_weight > 0)
+    for (int i = 0; i < m; ++i)
+      if (!target.sensors.empty() && target.measured.modes[i].shape.size() > 0) pb.mac_rows.push_back(i);
   std::vector<double> x(n);
   for (int k = 0; k < n; ++k) {
     const Parameter& par = params[k];
@@ -168,7 +222,7 @@ UpdateResult update_model(ModalEvaluator& ev, const UpdateTarget& target, const 
     x[k] = par.start / pb.scale[k];
     if (par.prior_std) pb.prior_rows.push_back(k);
   }
-  const int rows = m + int(pb.prior_rows.size());
+  const int rows = m + int(pb.mac_rows.size()) + int(pb.prior_rows.size());
 
   UpdateResult res;
   res.parameters = params;
@@ -314,6 +368,8 @@ UpdateResult update_model(ModalEvaluator& ev, const UpdateTarget& target, const 
   res.solves = ev.solves();
   res.sensitivity_evaluations = ev.sensitivity_evaluations();
   res.sensitivity_solves = ev.sensitivity_solves();
+  res.mac_rows = int(pb.mac_rows.size());
+  res.mac_solves = pb.mac_solves;
   res.solve_seconds = ev.solve_seconds();
   res.sensitivity_seconds = ev.sensitivity_seconds();
   res.analytic_sensitivity_seconds = ev.analytic_sensitivity_seconds();

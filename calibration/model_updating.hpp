@@ -5,11 +5,18 @@
 //
 // Residuals (one per measured mode i, plus one per parameter with a prior):
 //   r_i = sqrt(w_i) (f_FE,c(i)(p) - f_i) / sigma_i,      r_prior,k = (p_k - p_k,start) / sigma_prior,k
+// and, with UpdateOptions::mac_weight W > 0, one per measured mode i that has a shape:
+//   r_mac,i = sqrt(W) (1 - MAC(psi_i, phi_c(i)))      (MAC at the sensors, modal/mac.hpp)
 // with c(i) the FE mode paired with measured mode i, re-paired at every evaluation
 // (modal/mode_pairing.hpp: MAC at the sensors, or label), so modes that swap order stay paired;
 // sigma_i the measurement's std_hz, w_i its weight. Minimised by Ceres (Levenberg-Marquardt, bounds by
 // projection) over x_k = p_k / s_k (s_k = |start| or, at 0, the range) with the Jacobian
-// J_ik = sqrt(w_i) (d f_c(i) / d p_k) / sigma_i from ModalEvaluator::sensitivities.
+// J_ik = sqrt(w_i) (d f_c(i) / d p_k) / sigma_i from ModalEvaluator::sensitivities. The MAC rows'
+// derivatives are central finite differences of re-solved models (step mac_fd_step (upper - lower),
+// one-sided at a bound, re-paired like the residual; a property key reuses the mesh): no
+// eigenvector derivative is formed. 1 - MAC is quadratic in a small shape error (MAC = cos^2 of the
+// angle between the shapes), so these rows steer the fit while the shapes disagree and weigh little
+// near a close match; W is 1 / sigma_MAC^2 in the units of the frequency residuals.
 //
 // Statistics at the solution (first-order, Friswell & Mottershead section 7.3):
 //   Cov(p) = (A^T A)^-1 A^T S A (A^T A)^-1, A the Jacobian of all residuals, S = diag(w_i, 1 for priors)
@@ -46,6 +53,8 @@ struct UpdateOptions {
   double gradient_tolerance = 1e-12;
   double parameter_tolerance = 1e-9;  // Ceres: relative step size
   double identifiable_std = 0.5;      // see above
+  double mac_weight = 0;              // W of the 1 - MAC rows; 0: frequencies only
+  double mac_fd_step = 0.01;          // MAC rows: finite-difference step, fraction of (upper - lower)
   modal::PairingOptions pairing;
   std::function<void(const std::string&)> log;
 };
@@ -83,6 +92,8 @@ struct UpdateResult {
   int solves = 0;                      // every modal solve
   int sensitivity_evaluations = 0;
   int sensitivity_solves = 0;          // of `solves`, those spent on finite differences
+  int mac_rows = 0;                    // 1 - MAC residuals (measured modes with a shape, mac_weight > 0)
+  int mac_solves = 0;                  // of `solves`, those spent on the MAC rows' finite differences
   double seconds = 0, solve_seconds = 0, sensitivity_seconds = 0;
   double analytic_sensitivity_seconds = 0;  // of sensitivity_seconds, on the analytic parameters
 };

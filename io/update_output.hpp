@@ -16,6 +16,7 @@ struct UpdateReport {
   std::vector<std::string> measured_labels;  // per measured mode ("" when none)
   std::vector<double> std_hz, weight;        // per measured mode, as used
   std::vector<std::string> notes;            // e.g. which std_hz were defaulted
+  double mac_weight = 0;                     // --mac-weight (0: no 1 - MAC rows)
   calibration::UpdateResult result;
 };
 

@@ -130,6 +130,43 @@ TEST(ModelUpdating, SyntheticTruthRecoversThreeParameters) {
   EXPECT_GT(r.cost_start, 1e3 * r.cost);
 }
 
+// The 1 - MAC rows (UpdateOptions::mac_weight): the cost at the start is the frequency part plus
+// 0.5 W sum (1 - MAC_i)^2 recomputed here from the reported start pairs, every measured shape gets a
+// row, and the synthetic truth is still recovered within 0.5 % with the shapes matched (MAC > 0.9999).
+TEST(ModelUpdating, MacRowsAddOneMinusMacAndKeepTheRecovery) {
+  std::vector<Parameter> params = {{"material.steel.E", 1e11, 3e11, 240e9},
+                                   {"section.strip.thickness", 0.8e-3, 1.6e-3, 1.0e-3},
+                                   {"point_mass.1.mass", 0.01, 0.05, 0.022}};
+  const std::vector<double> truth = {190e9, 1.30e-3, 0.030};
+  calibration::ModalEvaluator truth_ev(builder(kStripMass, params), params);
+  const auto tp = truth_ev.solve(truth);
+  std::vector<int> modes;
+  for (int j = 0; j < int(tp->ids.size()); ++j)
+    if (tp->ids[j].label == "1B" || tp->ids[j].label == "2B" || tp->ids[j].label == "1C") modes.push_back(j);
+  ASSERT_EQ(modes.size(), 3u);
+  const auto target = synthetic_target(*tp, modes, 0.005);
+  calibration::UpdateOptions o;
+  o.mac_weight = 1e4;  // sigma_MAC = 0.01
+  o.function_tolerance = 1e-8;  // the quartic MAC cost flattens near the truth: stop at a 1e-8 relative change
+  calibration::ModalEvaluator ev(builder(kStripMass, params), params);
+  const auto r = calibration::update_model(ev, target, o);
+  EXPECT_EQ(r.mac_rows, 3);
+  EXPECT_GT(r.mac_solves, 0);
+  double freq = 0, mac = 0;
+  for (size_t i = 0; i < r.pairs_start.size(); ++i) {
+    const double d = (r.pairs_start[i].fe_hz - target.measured.modes[i].frequency_hz) / target.std_hz[i];
+    freq += 0.5 * d * d;
+    mac += 0.5 * o.mac_weight * std::pow(1 - r.pairs_start[i].mac, 2);
+  }
+  EXPECT_GT(mac, 0);
+  EXPECT_NEAR(r.cost_start - freq, mac, 1e-6 * mac + 1e-12 * freq);
+  EXPECT_TRUE(r.converged) << r.termination;
+  for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(r.values[k] - truth[k]) / truth[k], 0.005) << params[k].key;
+  for (const auto& p : r.pairs) EXPECT_GT(p.mac, 0.9999);
+  std::printf("MAC rows: %d iterations, %d solves (%d for the MAC rows), cost %.3g -> %.3g\n", r.iterations, r.solves,
+              r.mac_solves, r.cost_start, r.cost);
+}
+
 // E and rho of the one material of the bare strip: every frequency depends on E / rho alone, so the
 // normalised sensitivities are +1/2 and -1/2 for every mode and the pair is flagged, with an
 // undetermined (infinite) std, whatever values the solver ends at.
