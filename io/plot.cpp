@@ -371,8 +371,10 @@ void write_contour_plot(const std::filesystem::path& path, const std::string& ti
   grid.yg = yv.data();
   grid.nx = PLINT(nx);
   grid.ny = PLINT(ny);
-  const auto [xmin, xmax] = axis_limits(Range{x.front(), x.back()}, opt.xmin, opt.xmax, 0);
-  const auto [ymin, ymax] = axis_limits(Range{y.front(), y.back()}, opt.ymin, opt.ymax, 0);
+  // The same margins as the line plots: grid points and contour labels at the edge of the grid stay
+  // inside the frame (with no margin they sat on it, half clipped).
+  const auto [xmin, xmax] = axis_limits(Range{x.front(), x.back()}, opt.xmin, opt.xmax, kMarginX);
+  const auto [ymin, ymax] = axis_limits(Range{y.front(), y.back()}, opt.ymin, opt.ymax, kMarginY);
   AtomicPath out(path);
   {
     auto pls = std::make_unique<plstream>();
@@ -393,7 +395,7 @@ void write_contour_plot(const std::filesystem::path& path, const std::string& ti
     pls->col0(kMarkerColor);
     pls->string(PLINT(gx.size()), gx.data(), gy.data(), "#(850)");  // small filled dot
     pls->col0(2);
-    pls->width(1.5);
+    pls->width(2.0);
     pls->setcontlabelformat(4, 3);
     pls->setcontlabelparam(0.006, 0.45, 0.25, 1);
     std::vector<PLFLT> lv(levels.begin(), levels.end());

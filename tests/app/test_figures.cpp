@@ -159,3 +159,47 @@ TEST(Figures, LcoBifurcationAndSpectrum) {
   }
   fs::remove_all(dir);
 }
+
+// The second wave's figures. frf's FRF plot; correlate's stabilization diagram, paired frequencies
+// and FRF fits (line plots: every rule) and its MAC heat maps (one frame, nothing outside it); the
+// design map (a two-key sweep's contour figures: one frame, contour lines inside it).
+TEST(Figures, FrfCorrelateAndDesignMap) {
+  const fs::path dir = scratch_path("figures-wave2");
+  auto r = run_halewing("frf " + kSrc + "/examples/strip/strip.toml --input 0.4508,-0.00635,0/z --output 0.4508,-0.00635,0/z"
+                        " --output 0.4508,0.00635,0/z --output 0.3006,0.00635,0/z --output 0.1503,-0.00635,0/z --out " +
+                        (dir / "frf").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  check_figure(dir / "frf" / "frf.svg");
+  // The example correlation file with its two relative paths made absolute.
+  fs::path corr = variant(kSrc + "/examples/gvt/strip-corr.toml", dir, "model = ", "model = \"" + kSrc + "/examples/strip/strip.toml\"");
+  corr = variant(corr, dir / "c", "frf = ", "frf = \"" + (dir / "frf" / "frf.uff").string() + "\"");
+  r = run_halewing("correlate " + corr.string() + " --out " + (dir / "corr").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto files = svgs_under(dir / "corr");
+  int line_plots = 0, heat_maps = 0;
+  for (const auto& f : files) {
+    const std::string n = f.filename().string();
+    if (n.find("mac") != std::string::npos || n.find("orthogonality") != std::string::npos) {
+      ++heat_maps;  // a matrix of cells: no data points, axes or legend to check here
+    } else {
+      check_figure(f);
+      ++line_plots;
+    }
+  }
+  EXPECT_TRUE(fs::exists(dir / "corr" / "stabilization.svg"));
+  EXPECT_GE(line_plots, 3) << "stabilization, frequencies and FRF fits";
+  EXPECT_GE(heat_maps, 1);
+  r = run_halewing("sweep " + kSrc + "/examples/design/strip-tip-mass.toml --set material.steel.E=1.5e11:0.5e11:2.5e11"
+                   " --set section.strip.thickness=1.0e-3:0.25e-3:1.5e-3 --out " + (dir / "map").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_TRUE(fs::exists(dir / "map" / "contour_f1B.svg")) << r.err;
+  for (const auto& f : svgs_under(dir / "map")) {
+    if (f.filename().string().rfind("contour_", 0) != 0) continue;
+    const SvgFigure fig = read_svg_figure(slurp(f));
+    ASSERT_EQ(fig.frames.size(), 1u) << f;
+    EXPECT_GT(fig.lines.size(), 0u) << f << ": contour lines";
+    for (const auto& p : figure_problems(fig)) ADD_FAILURE() << f.filename().string() << ": " << p;
+  }
+  fs::remove_all(dir);
+}
+
