@@ -10,7 +10,8 @@
 // flutter cycle through the truncated potential's saddle (docs/lco.md) and diverge. The first
 // diverged up-branch speed must be above each model's linear flutter speed and the two within 3 %
 // (0.25 m/s grid: 0.5 %; the saddle's amplitude scales with sqrt(EI_flap EI_lag) / beta, which the
-// equivalent beam reproduces to its 1 % of EI).
+// equivalent beam reproduces to its 1 % of EI). Seen to fail with beta = 0 on the FE side
+// (EI_lag = EI_flap in aeroelastic/fe_wing.cpp): the FE strip then keeps its cycle from 47.75 m/s.
 #include <gtest/gtest.h>
 
 #include <cmath>
