@@ -392,8 +392,10 @@ AeroInput read_aero_input(const std::filesystem::path& path) {
     }
     // The line of a key, or of the [lco] header when the key is absent (its default is at fault).
     auto line_of_key = [&](const char* key) { return lc->get(key) ? r.line_of(*lc->get(key)) : r.line_of(*lc); };
-    l.integrator.dt = r.positive(*lc, "lco", "dt", 5e-4, false);
-    // Without sample_dt the samples are 1 ms apart, or dt apart for a larger step (dt = 2e-3 alone is valid).
+    // Default rk4 step 2e-3 s: LCO rms within 0.5 % of dt = 5e-4 on the Tang & Dowell wing and stable
+    // to 40 m/s (limit ~2.8e-3 there); the 30-40 m/s sweep fits 2 minutes (docs/lco.md, Default step).
+    l.integrator.dt = r.positive(*lc, "lco", "dt", 2e-3, false);
+    // Without sample_dt the samples are 1 ms apart, or dt apart for a larger step (the default 2e-3 too).
     l.sample_dt = r.positive(*lc, "lco", "sample_dt", std::max(l.sample_dt, l.integrator.dt), false);
     if (!(l.sample_dt <= l.rms_window_s / 10))
       r.fail(line_of_key(lc->get("sample_dt") ? "sample_dt" : "rms_window_s"), "lco.sample_dt (" + Reader::fmt(l.sample_dt) + " s) must be at most a tenth of lco.rms_window_s (" +

@@ -105,7 +105,8 @@ std::tuple<double, double, Eigen::VectorXd, bool> hb_at(Traced& t, double U, int
 // the HB cycle's state at theta = 0 (the march must stay on it: it is stable). rms of the mid-span
 // deflection about its mean over the last 10 s (as the sweep); frequency from the mean crossings
 // of the last 20 s, interpolated. Harmonic convergence N = 1, 3, 5, 7 printed at each speed.
-// Not broken separately in this session (the short tests' breaks reach the same code).
+// Broken once: the harmonic-balance derivative term k omega scaled by 1.01 (harmonic_balance.cpp,
+// residual and Jacobian): frequency -0.97 % at 33 / 34 / 35 m/s, fails (rms unchanged).
 TEST(HarmonicBalanceWing, StableBranchAgainstTimeMarching) {
   Traced& t = diagram();
   ASSERT_TRUE(t.hopf.found);
@@ -167,7 +168,8 @@ TEST(HarmonicBalanceWing, StableBranchAgainstTimeMarching) {
 // HB: the upper edge is the subcritical Hopf point, the lower edge the fold; both within 0.1 m/s
 // (the sweep's step: the edge lies between the last speed on one side and the first on the other);
 // the branch between them unstable, beyond the fold stable (Floquet); Hill agrees at two points.
-// Not broken separately in this session (fold detection off fails the short fold test).
+// Broken once: the Hopf bisection stopped at a 2 % bracket (continuation.cpp): Hopf 32.750 m/s,
+// below the loop's upper edge bracket (32.8, 32.9], fails.
 TEST(HarmonicBalanceWing, FoldAndHopfAtTheEdgesOfTheHysteresisLoop) {
   Traced& t = diagram();
   ASSERT_TRUE(t.hopf.found);
@@ -198,6 +200,9 @@ TEST(HarmonicBalanceWing, FoldAndHopfAtTheEdgesOfTheHysteresisLoop) {
     unstable += !p.stable;
   }
   EXPECT_GT(unstable, 5);
+  double worst_trivial = 0;  // |mu_trivial - 1|: how far each N = 5 cycle is from a cycle of the ODE
+  for (const auto& p : t.branch.points) worst_trivial = std::max(worst_trivial, p.floquet_trivial_error);
+  std::printf("largest |mu_trivial - 1| over the diagram: %.2e\n", worst_trivial);
   // Hill against Floquet at a point of each part.
   ae::HbSettings hs;
   hs.harmonics = 5;

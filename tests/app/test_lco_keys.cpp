@@ -100,9 +100,9 @@ const std::vector<BadCase>& bad_cases() {
        "lco.structural_quartic = true needs lco.structural_nonlinearity = true"},
       // Misspelled key: rejected like every unknown key.
       {"decay_rate = 0.8\n", "decay_rate", "unknown key 'lco.decay_rate'"},
-      // The default sample_dt (1 ms) against a window shorter than 10 samples: an InputError at
-      // the window's line (it used to dereference the absent sample_dt key).
-      {"rms_window_s = 0.005\n", "rms_window_s", "lco.sample_dt (0.001 s) must be at most a tenth of lco.rms_window_s",
+      // The default sample_dt (max(1 ms, dt) = 2 ms with the default dt) against a window shorter
+      // than 10 samples: an InputError at the window's line (it used to dereference the absent sample_dt key).
+      {"rms_window_s = 0.005\n", "rms_window_s", "lco.sample_dt (0.002 s) must be at most a tenth of lco.rms_window_s",
        "duration_s = 20.0\n"},
       // An explicit sample_dt below dt.
       {"dt = 2e-3\nsample_dt = 1e-3\n", "dt = ", "lco.dt must not exceed lco.sample_dt"},

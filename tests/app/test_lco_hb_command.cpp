@@ -1,0 +1,109 @@
+// `halewing lco` with [lco] method = "harmonic-balance" end to end (examples/lco/hale_wing_lco_hb.toml):
+//  * no Hopf point in the speed range (the Tang & Dowell wing's flutter speed is 32.85 m/s, the
+//    speeds end at 30 m/s): a SolverError, exit 3, "error: ..." naming the cause, nothing written;
+//  * a harmonic count out of range: InputError at the key's line, exit 2, nothing written;
+//  * a short range around the Hopf point: exit 0, the Hopf point within 0.1 % of the linear
+//    flutter speed (theta_0 = 1 deg shifts it by 0.02 %, docs/lco.md), both stabilities in
+//    bifurcation.csv (the branch is subcritical: unstable from the Hopf point to the fold,
+//    stable beyond it), the fold below the Hopf point.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/app/run_halewing.hpp"
+
+namespace fs = std::filesystem;
+using halewing::test::run_halewing;
+using halewing::test::scratch_path;
+using halewing::test::slurp;
+
+namespace {
+const fs::path kExample = fs::path(HALEWING_SOURCE_DIR) / "examples/lco/hale_wing_lco_hb.toml";
+
+// The example with whole key lines replaced (`from` must start a line).
+fs::path variant(const fs::path& dir, const std::vector<std::pair<std::string, std::string>>& edits) {
+  std::string t = "\n" + slurp(kExample);
+  for (const auto& [from, to] : edits) {
+    const auto pos = t.find("\n" + from);
+    EXPECT_NE(pos, std::string::npos) << from;
+    if (pos != std::string::npos) t.replace(pos + 1, from.size(), to);
+  }
+  t.erase(0, 1);
+  fs::create_directories(dir);
+  const fs::path p = dir / "AERO.toml";
+  std::ofstream(p) << t;
+  return p;
+}
+int line_of(const fs::path& file, const std::string& starts) {
+  std::ifstream f(file);
+  std::string l;
+  for (int n = 1; std::getline(f, l); ++n)
+    if (l.rfind(starts, 0) == 0) return n;
+  return -1;
+}
+}  // namespace
+
+// Broken once (app/lco_harmonic_balance.cpp: the missing-Hopf SolverError replaced by return 0):
+// exit 0 instead of 3 and no message, fails.
+TEST(LcoHbCommand, NoHopfPointInTheSpeedRangeIsExitThreeAndWritesNothing) {
+  const fs::path dir = scratch_path("lco-hb-nohopf");
+  const fs::path in = variant(dir, {{"speeds = \"30:0.1:40\"", "speeds = \"25:0.5:30\""}});
+  const fs::path out = dir / "out";
+  const auto r = run_halewing("lco '" + in.string() + "' --out '" + out.string() + "' --quiet", dir / "run");
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("error:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no Hopf point"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
+
+// Guards the InputError of io/aero_input.cpp (not broken separately: a wider range would run 26
+// harmonics of the 42-state wing).
+TEST(LcoHbCommand, HarmonicCountOutOfRangeIsExitTwoAtItsLine) {
+  const fs::path dir = scratch_path("lco-hb-badn");
+  const fs::path in = variant(dir, {{"harmonics = 5", "harmonics = 26"}});
+  const fs::path out = dir / "out";
+  const auto r = run_halewing("lco '" + in.string() + "' --out '" + out.string() + "' --quiet", dir / "run");
+  EXPECT_EQ(r.status, 2) << r.err;
+  const std::string where = in.string() + ":" + std::to_string(line_of(in, "harmonics = 26")) + ":";
+  EXPECT_NE(r.err.find("error: " + where), std::string::npos) << r.err << " (expected " << where << ")";
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
+
+// Broken once (fold location off in app/lco_harmonic_balance.cpp): no fold in lco.json, fails.
+TEST(LcoHbCommand, ShortRangeGivesTheSubcriticalBranchWithBothStabilities) {
+  const fs::path dir = scratch_path("lco-hb-short");
+  const fs::path in = variant(dir, {{"speeds = \"30:0.1:40\"", "speeds = \"31:0.1:34\""}, {"harmonics = 5", "harmonics = 3"}});
+  const fs::path out = dir / "out";
+  const auto r = run_halewing("lco '" + in.string() + "' --out '" + out.string() + "' --quiet", dir / "run");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(out / "lco.json"));
+  const double UF = j["linear_flutter_speed_m_s"].get<double>(), UH = j["hopf"]["speed_m_s"].get<double>();
+  std::printf("linear flutter %.4f m/s, Hopf %.4f m/s, %d cycles, folds %zu, end: %s\n", UF, UH, j["points"].get<int>(),
+              j["folds"].size(), j["end_reason"].get<std::string>().c_str());
+  EXPECT_NEAR(UH / UF, 1.0, 1e-3);
+  ASSERT_EQ(j["folds"].size(), 1u);
+  EXPECT_LT(j["folds"][0]["speed_m_s"].get<double>(), UH);
+  std::ifstream csv(out / "bifurcation.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("branch,speed_m_s,midspan_rms_mm,status,stable,", 0), 0u) << header;
+  int stable = 0, unstable = 0;
+  while (std::getline(csv, line)) {
+    std::stringstream ss(line);
+    std::string f[5];
+    for (auto& x : f) std::getline(ss, x, ',');
+    stable += f[4] == "true";
+    unstable += f[4] == "false";
+  }
+  EXPECT_GT(stable, 0);
+  EXPECT_GT(unstable, 0);
+  fs::remove_all(dir);
+}
