@@ -245,6 +245,10 @@ UpdateResult update_model(ModalEvaluator& ev, const UpdateTarget& target, const 
   so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = options.max_iterations;
+  // No line search along the projected step at active bounds: each of its trials evaluates the
+  // Jacobian (two re-solves per mesh-changing key); the Duke wing study spent four trials of 4 solves
+  // each creeping back to the last iterate. A rejected projected step shrinks the trust region instead.
+  so.max_num_line_search_step_size_iterations = 0;
   so.function_tolerance = options.function_tolerance;
   so.gradient_tolerance = options.gradient_tolerance;
   so.parameter_tolerance = options.parameter_tolerance;
