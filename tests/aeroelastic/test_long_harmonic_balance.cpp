@@ -200,9 +200,42 @@ TEST(HarmonicBalanceWing, FoldAndHopfAtTheEdgesOfTheHysteresisLoop) {
     unstable += !p.stable;
   }
   EXPECT_GT(unstable, 5);
-  double worst_trivial = 0;  // |mu_trivial - 1|: how far each N = 5 cycle is from a cycle of the ODE
-  for (const auto& p : t.branch.points) worst_trivial = std::max(worst_trivial, p.floquet_trivial_error);
-  std::printf("largest |mu_trivial - 1| over the diagram: %.2e\n", worst_trivial);
+  // |mu_trivial - 1|: how far each N = 5 cycle (and the 128-step monodromy) is from a cycle of the ODE.
+  double worst_trivial = 0, worst_U = 0;
+  int off = 0;
+  for (const auto& p : t.branch.points) {
+    off += p.floquet_trivial_error > 1e-2;
+    if (p.floquet_trivial_error > worst_trivial) worst_trivial = p.floquet_trivial_error, worst_U = p.parameter;
+  }
+  std::printf("largest |mu_trivial - 1| over the diagram: %.2e at U %.4f; %d of %zu points above 1e-2\n", worst_trivial, worst_U,
+              off, t.branch.points.size());
+  for (const auto& p : t.branch.points)
+    if (p.floquet_trivial_error > 1e-2)
+      std::printf("  U %.4f rms %.3f mm: |mu_trivial - 1| %.2e, |mu| max %.5f -> %s%s\n", p.parameter, p.output_rms * 1e3,
+                  p.floquet_trivial_error, p.floquet_max_modulus, p.stable ? "stable" : "unstable", p.fold ? " (fold)" : "");
+  // The trivial multiplier's error at the worst point: monodromy steps (integration) against
+  // harmonics (the cycle itself). Measured at 39.92 m/s: 9.4e-2 / 1.3e-2 / 8.6e-4 with 128 / 512 /
+  // 2048 steps (N = 5; N = 9 alike), i.e. the RK4 monodromy across the stall kink, not the cycle;
+  // the deciding multiplier moves only from 0.99221 to 0.99249, so the stable verdict with 128
+  // steps stands (asserted: 2048 steps, trivial error < 1e-2, |mu| < 1, within 1e-3 of 128 steps).
+  double mu128 = NAN, mu2048 = NAN, triv2048 = NAN;
+  for (int N : {5, 9}) {
+    auto [rms, f, X, ok] = hb_at(t, worst_U, N);
+    ae::HbSettings hn;
+    hn.harmonics = N;
+    ae::HarmonicBalance hbn(t.ws, hn);
+    t.ws.set_parameter(worst_U);
+    for (int steps : {128, 512, 2048}) {
+      const auto fr = ae::floquet_multipliers(t.ws, hbn.state_at(X, 0.0), 1.0 / f, steps);
+      std::printf("  U %.4f N %d (%s) %d steps: |mu_trivial - 1| %.2e, |mu| max %.5f\n", worst_U, N, ok ? "converged" : "NOT converged",
+                  steps, fr.trivial_error, fr.max_modulus);
+      if (N == 5 && steps == 128) mu128 = fr.max_modulus;
+      if (N == 5 && steps == 2048) mu2048 = fr.max_modulus, triv2048 = fr.trivial_error;
+    }
+  }
+  EXPECT_LT(triv2048, 1e-2);
+  EXPECT_LT(mu2048, 1.0);
+  EXPECT_NEAR(mu128, mu2048, 1e-3);
   // Hill against Floquet at a point of each part.
   ae::HbSettings hs;
   hs.harmonics = 5;
