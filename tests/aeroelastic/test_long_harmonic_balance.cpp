@@ -218,6 +218,7 @@ TEST(HarmonicBalanceWing, FoldAndHopfAtTheEdgesOfTheHysteresisLoop) {
   // 2048 steps (N = 5; N = 9 alike), i.e. the RK4 monodromy across the stall kink, not the cycle;
   // the deciding multiplier moves only from 0.99221 to 0.99249, so the stable verdict with 128
   // steps stands (asserted: 2048 steps, trivial error < 1e-2, |mu| < 1, within 1e-3 of 128 steps).
+  // Broken once (RK4 weight of K4 x 1.1 in the monodromy, floquet.cpp): trivial error 0.32, fails.
   double mu128 = NAN, mu2048 = NAN, triv2048 = NAN;
   for (int N : {5, 9}) {
     auto [rms, f, X, ok] = hb_at(t, worst_U, N);
