@@ -294,8 +294,7 @@ TEST(HarmonicBalance, HarmonicCountOutOfRangeIsRefused) {
 //    primary's), omega 0.546 - reached from the primary shrunk by 20 % and from a 0.01 rad pitch
 //    disturbance of the equilibrium (which still reaches the primary at 1.95 U_F). It is not a
 //    period doubling (0.546 is not 0.778 / 2) and not a loss of stability of the primary: a
-//    second attractor (the secondary bifurcation that Liu & Dowell 2004, Nonlinear Dyn. 37,
-//    report for this cubic section), whose origin is not traced here.
+//    second attractor, whose origin is not traced here (no published numbers for it were found).
 // Broken once (variational equations Phi' = -J Phi in floquet.cpp): cycles judged unstable while
 // their trivial multiplier is near 1, the test fails.
 TEST(HarmonicBalance, SectionBeyondOneAndAHalfFlutterSpeedsCoexistingCycleAtTwice) {
