@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
 
 #include "aeroelastic/bifurcation.hpp"
@@ -294,9 +295,15 @@ TEST(HarmonicBalance, HarmonicCountOutOfRangeIsRefused) {
 //    primary's), omega 0.546 - reached from the primary shrunk by 20 % and from a 0.01 rad pitch
 //    disturbance of the equilibrium (which still reaches the primary at 1.95 U_F). It is not a
 //    period doubling (0.546 is not 0.778 / 2) and not a loss of stability of the primary: a
-//    second attractor, whose origin is not traced here (no published numbers for it were found).
+//    second attractor (no published numbers for it were found). By 25 harmonics (from 128
+//    samples of one marched period): at 2 U_F pitch peak 1.3528 rad against the march's 1.3531,
+//    omega 0.54646 equal to 5 digits, Floquet |mu| 0.088 (trivial within 8.5e-4 of 1). Followed
+//    down in U it ends between 1.839 and 1.849 U_F (|mu| rising to 0.80 at the last cycle: a fold
+//    of cycles): marched from its last cycle it stays at 1.851 U_F (omega 0.4915) and falls onto
+//    the primary at 1.839 U_F (omega 0.760). So the section is bistable from ~1.845 U_F up.
 // Broken once (variational equations Phi' = -J Phi in floquet.cpp): cycles judged unstable while
-// their trivial multiplier is near 1, the test fails.
+// their trivial multiplier is near 1, the test fails; and once (HB derivative term k omega x 1.01,
+// harmonic_balance.cpp): the 15-harmonic cycles' trivial multiplier check fails.
 TEST(HarmonicBalance, SectionBeyondOneAndAHalfFlutterSpeedsCoexistingCycleAtTwice) {
   const double beta = 3.0;
   ae::PolynomialPitchSection sec(lee_price_wong(), jones(), beta);
@@ -384,4 +391,124 @@ TEST(HarmonicBalance, SectionBeyondOneAndAHalfFlutterSpeedsCoexistingCycleAtTwic
     EXPECT_LT(wm / w15, 0.8) << what;  // the second cycle: much slower ...
     EXPECT_GT(pk / peak15, 1.1) << what;  // ... and larger
   }
+  // The second cycle by harmonic balance (15 harmonics from 128 samples of one marched period),
+  // then followed down in U at fixed U steps (halved on failure) to where it ends: its fold.
+  const int p = ae::locate_hopf(sec, range(4.0, 0.25, 9.0)).phase_state;
+  ae::HbSettings hs;
+  const int NH = 25, M = 128;
+  hs.harmonics = NH;
+  ae::HarmonicBalance hb(sec, hs);
+  const int n = sec.size();
+  sec.set_parameter(U);
+  Eigen::VectorXd x = x0;
+  {
+    ae::AutonomousOde ode(sec);
+    ae::IntegratorSettings is;
+    is.dt = 0.01;
+    ae::Integrator integ(ode.size(), is);
+    integ.march(ode, x.data(), 0, 4000, 0.01, nullptr);
+  }
+  const auto [pk2, hpk2, w2] = march(x);  // omega of the second cycle (x itself is unchanged)
+  const double T2 = 2 * kPi / w2;
+  Eigen::MatrixXd samples(M, n);
+  {
+    ae::AutonomousOde ode(sec);
+    ae::IntegratorSettings is;
+    is.dt = T2 / (20 * M);
+    ae::Integrator integ(ode.size(), is);
+    int j = 0;
+    integ.march(ode, x.data(), 0, T2 * (M - 1) / M + 1e-9, T2 / M, [&](double, const double* st) {
+      if (j < M) samples.row(j++) = Eigen::Map<const Eigen::RowVectorXd>(st, n);
+      return true;
+    });
+  }
+  Eigen::VectorXd X2 = Eigen::VectorXd::Zero(hb.unknowns());
+  X2.head(n) = samples.colwise().mean().transpose();
+  for (int k = 1; k <= NH; ++k)
+    for (int i = 0; i < n; ++i) {
+      double a = 0, b = 0;
+      for (int j = 0; j < M; ++j) {
+        a += 2.0 / M * samples(j, i) * std::cos(2 * kPi * k * j / M);
+        b += 2.0 / M * samples(j, i) * std::sin(2 * kPi * k * j / M);
+      }
+      X2(hb.cos_index(k, i)) = a;
+      X2(hb.sin_index(k, i)) = b;
+    }
+  // Shift the phase so that b_1 of state p is zero: a_k - i b_k -> (a_k - i b_k) e^{i k phi}.
+  const double phi = std::atan2(X2(hb.sin_index(1, p)), X2(hb.cos_index(1, p)));
+  for (int k = 1; k <= NH; ++k)
+    for (int i = 0; i < n; ++i) {
+      const std::complex<double> c =
+          std::complex<double>(X2(hb.cos_index(k, i)), -X2(hb.sin_index(k, i))) * std::polar(1.0, k * phi);
+      X2(hb.cos_index(k, i)) = c.real();
+      X2(hb.sin_index(k, i)) = -c.imag();
+    }
+  double w = w2;
+  const auto nr = ae::solve_fixed_parameter(hb, X2, w, p);
+  const auto f2 = ae::floquet_multipliers(sec, hb.state_at(X2, 0.0), 2 * kPi / w, 2000);
+  std::printf("second cycle at 2 U_F by HB (%d harmonics, %s): pitch peak %.4f rad, omega %.5f (march %.4f, %.5f); Floquet |mu| "
+              "%.4f, trivial %.1e\n",
+              NH, nr.converged ? "converged" : "NOT converged", hb.output_peak(X2, sec.pitch_output()), w, pk2, w2, f2.max_modulus,
+              f2.trivial_error);
+  ASSERT_TRUE(nr.converged);
+  const double peak2_hb = hb.output_peak(X2, sec.pitch_output()), w2_hb = w;
+  double Uk = U, dU = 0.01 * UF, next_print = U - 0.05 * UF;
+  while (dU > 1e-3 * UF && Uk > 1.0 * UF) {
+    Eigen::VectorXd Xt = X2;
+    double wt = w;
+    sec.set_parameter(Uk - dU);
+    if (ae::solve_fixed_parameter(hb, Xt, wt, p).converged) {
+      Uk -= dU;
+      X2 = Xt;
+      w = wt;
+      if (Uk <= next_print) {
+        next_print -= 0.05 * UF;
+        const auto fr = ae::floquet_multipliers(sec, hb.state_at(X2, 0.0), 2 * kPi / w, 2000);
+        std::printf("  second cycle U/U_F %.4f: pitch peak %.4f rad, omega %.5f, |mu| %.4f, trivial %.1e\n", Uk / UF,
+                    hb.output_peak(X2, sec.pitch_output()), w, fr.max_modulus, fr.trivial_error);
+      }
+    } else {
+      dU /= 2;
+    }
+  }
+  sec.set_parameter(Uk);
+  const auto fe = ae::floquet_multipliers(sec, hb.state_at(X2, 0.0), 2 * kPi / w, 2000);
+  std::printf("second cycle ends at U/U_F %.5f: pitch peak %.4f rad, omega %.5f, |mu| %.4f, trivial %.1e\n", Uk / UF,
+              hb.output_peak(X2, sec.pitch_output()), w, fe.max_modulus, fe.trivial_error);
+  // 25 harmonics against the march at 2 U_F; below the end a march from the last cycle falls onto
+  // the primary (omega ~0.77): the second cycle is gone there (a fold of cycles).
+  EXPECT_LT(f2.trivial_error, 1e-2);
+  EXPECT_LT(f2.max_modulus, 1.0);
+  EXPECT_NEAR(peak2_hb / pk2, 1.0, 0.005);
+  EXPECT_NEAR(w2_hb / w2, 1.0, 0.001);
+  EXPECT_GT(Uk / UF, 1.8);
+  EXPECT_LT(Uk / UF, 1.95);
+  const double U_end = Uk;
+  auto march_at = [&](double Ua, const Eigen::VectorXd& xs) {
+    sec.set_parameter(Ua);
+    ae::AutonomousOde ode(sec);
+    ae::IntegratorSettings is;
+    is.dt = 0.01;
+    ae::Integrator integ(ode.size(), is);
+    Eigen::VectorXd xx = xs;
+    integ.march(ode, xx.data(), 0, 3000, 0.01, nullptr);
+    double t_first = NAN, t_last = NAN, prev = xx(1);
+    int ups = 0;
+    integ.march(ode, xx.data(), 0, 400, 0.01, [&](double t, const double* st) {
+      if (t > 0 && prev < 0 && st[1] >= 0) {
+        const double tc = t - 0.01 * st[1] / (st[1] - prev);
+        if (std::isnan(t_first)) t_first = tc;
+        t_last = tc;
+        ++ups;
+      }
+      prev = st[1];
+      return true;
+    });
+    return 2 * kPi * (ups - 1) / (t_last - t_first);
+  };
+  const double w_below = march_at(U_end - 0.01 * UF, hb.state_at(X2, 0.0)), w_at = march_at(U_end + 0.002 * UF, hb.state_at(X2, 0.0));
+  std::printf("marched from the last second cycle: at U/U_F %.4f omega %.5f, at %.4f omega %.5f\n", (U_end - 0.01 * UF) / UF, w_below,
+              (U_end + 0.002 * UF) / UF, w_at);
+  EXPECT_GT(w_below, 0.7);  // fell onto the primary
+  EXPECT_LT(w_at, 0.55);    // still the second cycle just above its end
 }
