@@ -215,26 +215,28 @@ class Tracer {
     F(m_) = zh(hb_.sin_index(1, p_));
   }
   // Jacobian (m + 1) x (m + 2) w.r.t. zh.
+  // The matrices (a few hundred rows) live in members: fresh ones per call cost an mmap, page
+  // faults and a memset each (about a fifth of the tracing time in a profile of the wing).
   void jacobian(const Eigen::VectorXd& zh, Eigen::MatrixXd& J) {
     hb_.system().set_parameter(U(zh));
-    Eigen::MatrixXd JX;
-    Eigen::VectorXd dw, dU;
-    hb_.jacobian(X(zh), omega(zh), JX, dw, &dU);
+    hb_.jacobian(X(zh), omega(zh), JX_, dw_, &dU_);
     ++jacobians;
-    J.setZero(m_ + 1, m_ + 2);
-    J.topLeftCorner(m_, m_) = JX * S_.head(m_).asDiagonal();
-    J.col(m_).head(m_) = dw * S_(m_);
-    J.col(m_ + 1).head(m_) = dU * S_(m_ + 1);
+    J.resize(m_ + 1, m_ + 2);
+    J.topLeftCorner(m_, m_).noalias() = JX_ * S_.head(m_).asDiagonal();
+    J.col(m_).head(m_) = dw_ * S_(m_);
+    J.col(m_ + 1).head(m_) = dU_ * S_(m_ + 1);
+    J.row(m_).setZero();
     J(m_, hb_.sin_index(1, p_)) = 1.0;
   }
   // Unit tangent at zh oriented along `prev`.
-  Eigen::VectorXd tangent(const Eigen::MatrixXd& J, const Eigen::VectorXd& prev) const {
-    Eigen::MatrixXd A(m_ + 2, m_ + 2);
-    A.topRows(m_ + 1) = J;
-    A.row(m_ + 1) = weighted(prev).transpose();
+  Eigen::VectorXd tangent(const Eigen::MatrixXd& J, const Eigen::VectorXd& prev) {
+    At_.resize(m_ + 2, m_ + 2);
+    At_.topRows(m_ + 1) = J;
+    At_.row(m_ + 1) = weighted(prev).transpose();
     Eigen::VectorXd r = Eigen::VectorXd::Zero(m_ + 2);
     r(m_ + 1) = 1.0;
-    Eigen::VectorXd t = A.partialPivLu().solve(r);
+    lut_.compute(At_);
+    Eigen::VectorXd t = lut_.solve(r);
     t /= std::sqrt(wdot(t, t));
     if (wdot(t, prev) < 0) t = -t;
     return t;
@@ -243,13 +245,15 @@ class Tracer {
   // J0: a Jacobian to start the chord iterations with (the previous point's), else computed at zh.
   bool correct(Eigen::VectorXd& zh, const Eigen::VectorXd& extra, double extra_value, int& iterations,
                Eigen::MatrixXd* Jout = nullptr, const Eigen::MatrixXd* J0 = nullptr) {
-    Eigen::MatrixXd J;
+    Eigen::MatrixXd& J = Jc_;
+    Eigen::MatrixXd& A = Ac_;
+    Eigen::PartialPivLU<Eigen::MatrixXd>& lu = luc_;
     if (J0) J = *J0;
     else jacobian(zh, J);
-    Eigen::MatrixXd A(m_ + 2, m_ + 2);
+    A.resize(m_ + 2, m_ + 2);
     A.topRows(m_ + 1) = J;
     A.row(m_ + 1) = extra.transpose();
-    Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
+    lu.compute(A);
     Eigen::VectorXd F, r(m_ + 2);
     double last = INFINITY;
     int since_refresh = 0;
@@ -292,6 +296,9 @@ class Tracer {
   int m_ = 0, n_ = 0, p_ = 0;
   Eigen::VectorXd S_, W_, c_;
   double eps_ref_ = 1.0;
+  Eigen::MatrixXd JX_, Jc_, Ac_, At_;
+  Eigen::VectorXd dw_, dU_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> luc_, lut_;
 };
 
 }  // namespace
