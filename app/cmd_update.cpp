@@ -238,7 +238,8 @@ int run_update(const UpdateArgs& a) {
   for (size_t k = 0; k < params.size(); ++k) updated.emplace_back(params[k].key, res.values[k]);
   io::StagedDirectory stage(out);
   io::write_text_atomic(stage.path() / "update.json", io::update_json(report).dump(2) + "\n");
-  io::write_text_atomic(stage.path() / "report.html", io::update_html(report));
+  const fs::path history = io::write_update_history_figure(stage.path(), report);
+  io::write_text_atomic(stage.path() / "report.html", io::update_html(report, history));
   io::write_text_atomic(stage.path() / "updated.toml", io::rewritten_model_toml(root, a.model, updated, out,
                                       "# " + a.model + " updated by halewing update (update.json beside this file)\n"));
   stage.commit();

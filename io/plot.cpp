@@ -242,6 +242,13 @@ void write_panel_plot(const std::filesystem::path& path, const std::string& titl
       py1[k] = y;
       py0[k] = y - h;
       y = py0[k] - kGap;
+      // A marker is about one character high whatever the panel's height: in a short panel the
+      // relative margin alone leaves a marker at the extreme poking through the frame.
+      bool markers = false;
+      for (const auto& sr : panels[k].series) markers = markers || sr.marker;
+      const double glyph_margin = ch / page_h / h;
+      if (markers && glyph_margin > kMarginY)
+        ylim[k] = axis_limits(yr[k], panels[k].ymin, panels[k].ymax, glyph_margin);
       if (panels[k].legend && opt.legend && !entries[k].texts.empty()) {
         dry.vpor(kLeft, kRight, py0[k], py1[k]);
         dry.wind(0, 1, 0, 1);

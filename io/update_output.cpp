@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "io/plot.hpp"
 #include "io/report.hpp"
 #include "io/toml_util.hpp"
 
@@ -191,7 +192,33 @@ json update_json(const UpdateReport& r) {
   return j;
 }
 
-std::string update_html(const UpdateReport& r) {
+std::filesystem::path write_update_history_figure(const std::filesystem::path& dir, const UpdateReport& r) {
+  const auto& res = r.result;
+  if (res.history.empty()) return {};
+  Series cost{"cost 0.5 sum r^2", {}, {}, true, true, 0};
+  std::vector<Series> diff(r.std_hz.size());
+  for (size_t i = 0; i < diff.size(); ++i) diff[i] = {mode_name(r, int(i)), {}, {}, true, true, int(i + 1)};
+  for (const auto& h : res.history) {
+    if (!h.step_accepted || !(h.cost > 0)) continue;  // rejected trial points are not iterates
+    cost.x.push_back(h.iteration);
+    cost.y.push_back(std::log10(h.cost));
+    for (size_t i = 0; i < diff.size() && i < h.fe_hz.size(); ++i)
+      if (std::isfinite(h.fe_hz[i]) && i < res.pairs.size() && res.pairs[i].measured_hz > 0) {
+        diff[i].x.push_back(h.iteration);
+        diff[i].y.push_back(100 * (h.fe_hz[i] - res.pairs[i].measured_hz) / res.pairs[i].measured_hz);
+      }
+  }
+  if (cost.x.empty()) return {};
+  std::vector<Series> d;
+  for (auto& s : diff)
+    if (!s.x.empty()) d.push_back(std::move(s));
+  for (const char* ext : {".png", ".svg"})
+    write_panel_plot(dir / (std::string("history") + ext), "Updating history (accepted iterates)", "iteration",
+                     {{"log10 cost", {cost}, 1}, {"FE - measured [%]", d, 1.5}});
+  return dir / "history.png";
+}
+
+std::string update_html(const UpdateReport& r, const std::filesystem::path& history_png) {
   const auto& res = r.result;
   const int n = int(res.parameters.size());
   Report rep;
@@ -245,6 +272,9 @@ std::string update_html(const UpdateReport& r) {
   {
     ReportSection s;
     s.title = "Iteration history";
+    if (!history_png.empty())
+      s.figures.push_back({"Cost and frequency differences of the accepted iterates", history_png,
+                           std::filesystem::path(history_png).replace_extension(".svg")});
     ReportTable t;
     t.header = {"iteration", "cost", "accepted", "solves", "seconds"};
     for (const auto& p : res.parameters) t.header.push_back(p.key);

@@ -28,7 +28,13 @@ nlohmann::json update_json(const UpdateReport& r);
 
 // The HTML report (io/report.hpp): summary, warnings, parameter table, pairs before and after,
 // iteration history, correlation and normalised sensitivity matrices, singular values.
-std::string update_html(const UpdateReport& r);
+// `history_png`, when given, is embedded as the iteration-history figure.
+std::string update_html(const UpdateReport& r, const std::filesystem::path& history_png = {});
+
+// history.png / history.svg in `dir`: log10 of the cost and each paired measured mode's frequency
+// difference (FE - measured, % of measured) against the iteration, accepted steps marked. Returns
+// the PNG's path (empty when there is no history to draw).
+std::filesystem::path write_update_history_figure(const std::filesystem::path& dir, const UpdateReport& r);
 
 // updated.toml: io::rewritten_model_toml (io/model_rewrite.hpp).
 

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "tests/app/file_text.hpp"
+#include "tests/app/test_figures_svg.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -111,6 +112,13 @@ TEST(Update, SyntheticTruthThroughTheCommand) {
   EXPECT_TRUE(j["converged"].get<bool>());
   EXPECT_TRUE(fs::exists(out / "report.html"));
   EXPECT_NE(halewing::test::slurp(out / "report.html").find("material.steel.E"), std::string::npos);
+  // The history figure (docs/figures.md rules: data inside the frames, off the legends), embedded.
+  ASSERT_TRUE(fs::exists(out / "history.svg"));
+  const auto fig = halewing::test::read_svg_figure(halewing::test::slurp(out / "history.svg"));
+  EXPECT_EQ(fig.frames.size(), 2u) << "cost and frequency-difference panels";
+  EXPECT_GE(fig.glyphs.size(), 2u * 5u) << "an iterate marker per accepted step, cost and 4 modes";
+  for (const auto& problem : halewing::test::figure_problems(fig)) ADD_FAILURE() << "history.svg: " << problem;
+  EXPECT_NE(halewing::test::slurp(out / "report.html").find("Cost and frequency differences"), std::string::npos);
 
   // updated.toml is a model: solved, it gives the measured frequencies.
   const CmdResult m = run("modes " + (out / "updated.toml").string() + " --out " + (dir / "check").string(), dir / "check.log");
