@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,34 @@ SvgFigure check_figure(const fs::path& svg) {
   EXPECT_GT(f.glyphs.size() + f.lines.size(), 0u) << svg << ": no data found";
   for (const auto& p : figure_problems(f)) ADD_FAILURE() << svg.filename().string() << ": " << p;
   return f;
+}
+
+// A matrix heat map (correlate's MAC and cross-orthogonality figures): its cells are the filled
+// one-path quadrilaterals, its frame the black axis-aligned strokes. Returned in page pixels.
+struct HeatMap {
+  std::vector<halewing::test::Rect> cells;
+  halewing::test::Rect frame{1e300, 1e300, -1e300, -1e300};
+};
+HeatMap read_heat_map(const std::string& text) {
+  HeatMap h;
+  static const std::regex path_re(R"re(<path style="([^"]*)" d="([^"]*)")re");
+  const size_t body = text.find("</defs>");
+  for (auto it = std::sregex_iterator(text.begin() + (body == std::string::npos ? 0 : body), text.end(), path_re);
+       it != std::sregex_iterator(); ++it) {
+    const std::string style = (*it)[1].str();
+    std::vector<double> v;
+    static const std::regex num(R"([-+]?[0-9]*\.?[0-9]+)");
+    const std::string d = (*it)[2].str();
+    for (auto n = std::sregex_iterator(d.begin(), d.end(), num); n != std::sregex_iterator(); ++n) v.push_back(std::stod(n->str()));
+    halewing::test::Rect r{1e300, 1e300, -1e300, -1e300};
+    for (size_t i = 0; i + 1 < v.size(); i += 2)
+      r = {std::min(r.x0, v[i]), std::min(r.y0, v[i + 1]), std::max(r.x1, v[i]), std::max(r.y1, v[i + 1])};
+    if (style.find("fill:none") != std::string::npos && style.find("stroke:rgb(0%,0%,0%)") != std::string::npos && v.size() == 4)
+      h.frame = {std::min(h.frame.x0, r.x0), std::min(h.frame.y0, r.y0), std::max(h.frame.x1, r.x1), std::max(h.frame.y1, r.y1)};
+    else if (style.find("fill:rgb") != std::string::npos && v.size() == 10)
+      h.cells.push_back(r);
+  }
+  return h;
 }
 
 // The example file with `from` (the start of a line) replaced by `to`.
@@ -161,7 +190,7 @@ TEST(Figures, LcoBifurcationAndSpectrum) {
 }
 
 // The second wave's figures. frf's FRF plot; correlate's stabilization diagram, paired frequencies
-// and FRF fits (line plots: every rule) and its MAC heat maps (one frame, nothing outside it); the
+// and FRF fits (line plots: every rule) and its MAC heat maps (cells inside the frame, tiling it); the
 // design map (a two-key sweep's contour figures: one frame, contour lines inside it).
 TEST(Figures, FrfCorrelateAndDesignMap) {
   const fs::path dir = scratch_path("figures-wave2");
@@ -180,7 +209,19 @@ TEST(Figures, FrfCorrelateAndDesignMap) {
   for (const auto& f : files) {
     const std::string n = f.filename().string();
     if (n.find("mac") != std::string::npos || n.find("orthogonality") != std::string::npos) {
-      ++heat_maps;  // a matrix of cells: no data points, axes or legend to check here
+      // Every cell inside the frame and together they tile it: nothing clipped, nothing missing.
+      const HeatMap h = read_heat_map(slurp(f));
+      ASSERT_GT(h.frame.x1, h.frame.x0) << n << ": no frame";
+      EXPECT_GE(h.cells.size(), 4u) << n;
+      double area = 0;
+      for (const auto& c : h.cells) {
+        EXPECT_TRUE(c.x0 >= h.frame.x0 - 0.01 && c.x1 <= h.frame.x1 + 0.01 && c.y0 >= h.frame.y0 - 0.01 &&
+                    c.y1 <= h.frame.y1 + 0.01)
+            << n << ": cell outside the frame";
+        area += (c.x1 - c.x0) * (c.y1 - c.y0);
+      }
+      EXPECT_NEAR(area / ((h.frame.x1 - h.frame.x0) * (h.frame.y1 - h.frame.y0)), 1.0, 1e-3) << n << ": cells tile the frame";
+      ++heat_maps;
     } else {
       check_figure(f);
       ++line_plots;
