@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <stdexcept>
+#include <numbers>
 
 #include "aeroelastic/slender_body.hpp"
 
@@ -59,7 +60,7 @@ LinearAeroelasticSystem build_beam_wing(const modal::ModalBasis& basis, const Be
   if (!(layout.evaluation_point >= 0 && layout.evaluation_point <= 1))
     throw std::invalid_argument("aero.evaluation_point must be in [0, 1]");
   const int n = basis.size();
-  const double pi = 3.14159265358979323846;
+  const double pi = std::numbers::pi;
   const double L = wing.span;
   LinearAeroelasticSystem sys;
   sys.M = Eigen::MatrixXd::Zero(n, n);

@@ -8,6 +8,7 @@
 #include <complex>
 #include <cstdio>
 #include <stdexcept>
+#include <numbers>
 
 namespace halewing::aeroelastic {
 
@@ -98,7 +99,7 @@ BifurcationPoint simulate_speed(NonlinearWing& wing, Integrator& integ, Eigen::V
       const double m0 = q1 / n0, v0 = std::max(0.0, q2 / n0 - m0 * m0);
       p.growth = v0 > 0 ? std::sqrt(var / v0) : (var > 0 ? INFINITY : 1.0);
     }
-    p.max_alpha_deg = max_alpha * 180.0 / 3.14159265358979323846;
+    p.max_alpha_deg = max_alpha * 180.0 / std::numbers::pi;
     p.status = p.midspan_rms_mm < st.static_threshold_mm ? PointStatus::Static
                : p.growth < st.decay_ratio                 ? PointStatus::Decaying
                                                            : PointStatus::Lco;

@@ -6,13 +6,14 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <numbers>
 
 #include "aeroelastic/floquet.hpp"
 
 namespace halewing::aeroelastic {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 }
 
 void ContinuationSettings::validate() const {

@@ -19,6 +19,7 @@
 #include <optional>
 #include <string>
 #include <vector>
+#include <numbers>
 
 #include "aeroelastic/linear_system.hpp"
 
@@ -27,7 +28,7 @@ namespace halewing::aeroelastic {
 struct AeroelasticRoot {
   std::complex<double> p;  // eigenvalue, 1/s (Im > 0 for oscillatory roots)
   Eigen::VectorXcd q;      // generalized-coordinate part of the eigenvector (unit norm)
-  double frequency_hz() const { return std::abs(p.imag()) / (2.0 * 3.14159265358979323846); }
+  double frequency_hz() const { return std::abs(p.imag()) / (2.0 * std::numbers::pi); }
   double damping_ratio() const { return std::abs(p) > 0 ? -p.real() / std::abs(p) : 0.0; }
 };
 

@@ -6,11 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <numbers>
 
 namespace halewing::aeroelastic {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 using cd = std::complex<double>;
 }  // namespace
 

@@ -4,11 +4,12 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <numbers>
 
 namespace halewing::aeroelastic {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 constexpr double kRadToDeg = 180.0 / kPi;
 }  // namespace
 

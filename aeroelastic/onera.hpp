@@ -23,6 +23,7 @@
 #include <complex>
 #include <string>
 #include <vector>
+#include <numbers>
 
 namespace halewing::aeroelastic {
 
@@ -35,7 +36,7 @@ struct OneraCoefficients {
   std::string name;
   std::string source;  // provenance, and "assumed" where it is
   double a0 = 6.283185307179586;  // linear lift-curve slope a0L, 1/rad
-  double s = 3.141592653589793;   // s_L
+  double s = std::numbers::pi;   // s_L
   double k_v = 1.5707963267948966;  // k_vL
   double sigma = 6.283185307179586;  // sigma_L
   std::vector<OneraLag> lags;     // circulatory lag terms

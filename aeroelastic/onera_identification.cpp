@@ -9,12 +9,13 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <numbers>
 
 namespace halewing::aeroelastic {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 constexpr double kRadToDeg = 180.0 / kPi;
 
 inline double value_of(double x) { return x; }

@@ -3,11 +3,12 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <numbers>
 
 namespace halewing::aeroelastic {
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 }
 
 void StaticLiftCurve::validate_and_fit() {

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <numbers>
 
 namespace halewing::aeroelastic {
 
@@ -22,7 +23,7 @@ std::complex<double> theodorsen_function(double k) {
 
 HarmonicLoads theodorsen_harmonic_loads(double k, double a, double b, double U, double rho,
                                         std::complex<double> h0, std::complex<double> alpha0) {
-  const double pi = 3.14159265358979323846;
+  const double pi = std::numbers::pi;
   const double w = k * U / b;
   const std::complex<double> i(0.0, 1.0);
   const std::complex<double> hd = i * w * h0, hdd = -w * w * h0;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <numbers>
 
 namespace halewing::aeroelastic {
 
@@ -20,7 +21,7 @@ void TypicalSection::validate() const {
 
 LinearAeroelasticSystem build_typical_section(const TypicalSection& ts) {
   ts.validate();
-  const double pi = 3.14159265358979323846;
+  const double pi = std::numbers::pi;
   const double b = 1.0, rho = 1.0, wa = 1.0;
   const double m = ts.mass_ratio * pi * rho * b * b;
   const double S = m * ts.x_alpha * b, I = m * ts.r_alpha * ts.r_alpha * b * b;

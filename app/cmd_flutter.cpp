@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <numbers>
 
 #include "aeroelastic/beam_wing.hpp"
 #include "aeroelastic/fe_wing.hpp"
@@ -90,7 +91,7 @@ void write_vg(const std::filesystem::path& dir, const ae::FlutterResult& r, bool
       d.x.push_back(s.speed);
       f.x.push_back(s.speed);
       d.y.push_back(g_of(s.branches[b]));
-      f.y.push_back(reduced ? 2 * M_PI * s.branches[b].frequency_hz() : s.branches[b].frequency_hz());
+      f.y.push_back(reduced ? 2 * std::numbers::pi * s.branches[b].frequency_hz() : s.branches[b].frequency_hz());
     }
     damping.push_back(d);
     frequency.push_back(f);
@@ -102,7 +103,7 @@ void write_vg(const std::filesystem::path& dir, const ae::FlutterResult& r, bool
     pd.marker = pf.marker = true;
     pd.x = pf.x = {*r.flutter_speed};
     pd.y = {0.0};
-    pf.y = {reduced ? 2 * M_PI * *r.flutter_frequency_hz : *r.flutter_frequency_hz};
+    pf.y = {reduced ? 2 * std::numbers::pi * *r.flutter_frequency_hz : *r.flutter_frequency_hz};
     damping.push_back(pd);
     frequency.push_back(pf);
   }

@@ -13,6 +13,7 @@
 #include <optional>
 #include <iostream>
 #include <sstream>
+#include <numbers>
 
 #include "aeroelastic/beam_wing.hpp"
 #include "aeroelastic/bifurcation.hpp"
@@ -115,8 +116,8 @@ int run(const std::string& input, const std::string& out_opt, bool quiet) {
   }
   if (in.aero.kind == ae::AeroKind::Onera) j["onera_coefficients"] = {{"name", in.aero.onera.name}, {"source", in.aero.onera.source}};
   j["static_lift"] = {{"name", L.static_lift.name}, {"source", L.static_lift.source},
-                      {"alpha_ss_deg", L.static_lift.alpha_ss * 180.0 / M_PI}};
-  j["root_angle_deg"] = in.aero.root_angle * 180.0 / M_PI;
+                      {"alpha_ss_deg", L.static_lift.alpha_ss * 180.0 / std::numbers::pi}};
+  j["root_angle_deg"] = in.aero.root_angle * 180.0 / std::numbers::pi;
   j["switches"] = {{"structural_nonlinearity", no.structural_nonlinearity}, {"stall_nonlinearity", no.stall_nonlinearity},
                    {"stall_r_squared", no.stall_r_squared}, {"structural_quartic", no.structural_quartic},
                    {"decay_ratio", bs.decay_ratio},

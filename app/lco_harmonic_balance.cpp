@@ -8,6 +8,7 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <numbers>
 
 #include "aeroelastic/beam_wing.hpp"
 #include "aeroelastic/continuation.hpp"
@@ -25,7 +26,7 @@ namespace halewing::app {
 namespace {
 namespace ae = halewing::aeroelastic;
 using nlohmann::json;
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 std::string num(double v) {
   if (!std::isfinite(v)) return "";

@@ -5,13 +5,14 @@
 #include <cmath>
 #include <span>
 #include <stdexcept>
+#include <numbers>
 
 #include "fem/element.hpp"
 
 namespace halewing::calibration {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 bool same_material(const fem::Material& a, const fem::Material& b) {
   if (a.E != b.E || a.nu != b.nu || a.rho != b.rho || a.orthotropic() != b.orthotropic()) return false;

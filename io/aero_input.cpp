@@ -8,6 +8,7 @@
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <numbers>
 
 #include "fem/errors.hpp"
 #include "io/model_input.hpp"
@@ -15,7 +16,7 @@
 namespace halewing::io {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 struct Reader {
   std::string file;

@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <numbers>
 
 #include "fem/errors.hpp"
 #include "io/aero_input.hpp"
@@ -19,7 +20,7 @@ namespace halewing::io {
 namespace {
 
 namespace ae = halewing::aeroelastic;
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
 

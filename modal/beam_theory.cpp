@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <numbers>
 
 #include "fem/errors.hpp"
 #include "fem/quadrature.hpp"
@@ -12,7 +13,7 @@
 namespace halewing::modal {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 void check_ratios(double mu, double j, int count) {
   if (!(mu >= 0.0) || !std::isfinite(mu))
