@@ -59,18 +59,7 @@ int run(const std::string& input, const std::string& out_opt, bool quiet) {
   bs.perturbation = L.perturbation;
   if (L.time_series_speed > 0) bs.record_speed = L.time_series_speed;
   if (!quiet) bs.progress = [](const std::string& s) { std::cerr << s << std::endl; };
-  ae::NonlinearOptions no;
-  no.structural_nonlinearity = L.structural_nonlinearity;
-  no.stall_nonlinearity = L.stall_nonlinearity;
-  no.gravity = L.gravity;
-  no.drag = L.drag;
-  no.geometric_twist = L.geometric_twist;
-  no.stalled_moment = L.stalled_moment;
-  no.stalled_moment_ramp_deg = L.stalled_moment_ramp_deg;
-  no.drag_cd0 = L.drag_cd0;
-  no.drag_per_deg2 = L.drag_per_deg2;
-  no.stall_r_squared = L.stall_r_squared;
-  no.structural_quartic = L.structural_quartic;
+  const ae::NonlinearOptions no = io::nonlinear_options(L);
   bs.decay_ratio = L.decay_ratio;
   std::optional<ae::NonlinearWing> wing;
   std::optional<ae::FeWing> fe;
@@ -80,19 +69,13 @@ int run(const std::string& input, const std::string& out_opt, bool quiet) {
     bs.validate();
     // The structure: uniform-beam modes of [wing], or the FE model of [structure] (solved once here;
     // its equivalent beam gives beta = EI_lag - EI_flap for the nonlinear couplings).
-    modal::ModalBasis basis;
-    if (!in.structure_model.empty()) {
-      if (!quiet) std::cerr << "halewing lco: " << in.name << ": equivalent beam and FE modes of " << in.structure_model << std::endl;
-      fe.emplace(io::read_fe_structure(in));
-      basis = fe->fe.basis;
-      beam_wing = fe->wing;
-    } else {
-      basis = modal::uniform_beam_basis(in.wing.beam_properties(), in.flap_modes, in.lag_modes, in.torsion_modes,
-                                        in.store_in_modes, in.mode_samples);
-      beam_wing = in.wing;
-    }
-    wing.emplace(basis, beam_wing, in.strips, in.aero, L.static_lift, no);
-    lin = ae::build_beam_wing(basis, beam_wing, in.strips, 0.0);
+    if (!in.structure_model.empty() && !quiet)
+      std::cerr << "halewing lco: " << in.name << ": equivalent beam and FE modes of " << in.structure_model << std::endl;
+    io::LcoStructure st = io::read_lco_structure(in);
+    fe = std::move(st.fe);
+    beam_wing = st.wing;
+    wing.emplace(st.basis, beam_wing, in.strips, in.aero, L.static_lift, no);
+    lin = ae::build_beam_wing(st.basis, beam_wing, in.strips, 0.0);
   } catch (const std::invalid_argument& e) {
     throw InputError(input, 0, e.what());
   }

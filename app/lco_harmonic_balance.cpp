@@ -41,18 +41,7 @@ int run_lco_harmonic_balance(const io::AeroInput& in, const std::string& input, 
   const std::vector<double> speeds = L.speeds.empty() ? in.speeds : L.speeds;
   if (speeds.size() < 2)
     throw InputError(input, L.method_line, "lco.method = \"harmonic-balance\" needs at least two speeds (the Hopf point is searched between them)");
-  ae::NonlinearOptions no;
-  no.structural_nonlinearity = L.structural_nonlinearity;
-  no.stall_nonlinearity = L.stall_nonlinearity;
-  no.gravity = L.gravity;
-  no.drag = L.drag;
-  no.geometric_twist = L.geometric_twist;
-  no.stalled_moment = L.stalled_moment;
-  no.stalled_moment_ramp_deg = L.stalled_moment_ramp_deg;
-  no.drag_cd0 = L.drag_cd0;
-  no.drag_per_deg2 = L.drag_per_deg2;
-  no.stall_r_squared = L.stall_r_squared;
-  no.structural_quartic = L.structural_quartic;
+  const ae::NonlinearOptions no = io::nonlinear_options(L);
   std::optional<ae::NonlinearWing> wing;
   std::optional<ae::FeWing> fe;
   ae::BeamWing beam_wing;
@@ -60,18 +49,11 @@ int run_lco_harmonic_balance(const io::AeroInput& in, const std::string& input, 
   ae::HbSettings hs;
   ae::ContinuationSettings cs;
   try {
-    modal::ModalBasis basis;
-    if (!in.structure_model.empty()) {
-      fe.emplace(io::read_fe_structure(in));
-      basis = fe->fe.basis;
-      beam_wing = fe->wing;
-    } else {
-      basis = modal::uniform_beam_basis(in.wing.beam_properties(), in.flap_modes, in.lag_modes, in.torsion_modes,
-                                        in.store_in_modes, in.mode_samples);
-      beam_wing = in.wing;
-    }
-    wing.emplace(basis, beam_wing, in.strips, in.aero, L.static_lift, no);
-    lin = ae::build_beam_wing(basis, beam_wing, in.strips, 0.0);
+    io::LcoStructure st = io::read_lco_structure(in);
+    fe = std::move(st.fe);
+    beam_wing = st.wing;
+    wing.emplace(st.basis, beam_wing, in.strips, in.aero, L.static_lift, no);
+    lin = ae::build_beam_wing(st.basis, beam_wing, in.strips, 0.0);
     hs.harmonics = L.harmonics;
     hs.time_samples = L.hb_time_samples;
     hs.validate();

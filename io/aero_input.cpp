@@ -483,6 +483,36 @@ AeroInput read_aero_input(const std::filesystem::path& path) {
   return in;
 }
 
+LcoStructure read_lco_structure(const AeroInput& in) {
+  LcoStructure s;
+  if (!in.structure_model.empty()) {
+    s.fe.emplace(read_fe_structure(in));
+    s.basis = s.fe->fe.basis;
+    s.wing = s.fe->wing;
+  } else {
+    s.basis = modal::uniform_beam_basis(in.wing.beam_properties(), in.flap_modes, in.lag_modes, in.torsion_modes,
+                                        in.store_in_modes, in.mode_samples);
+    s.wing = in.wing;
+  }
+  return s;
+}
+
+aeroelastic::NonlinearOptions nonlinear_options(const LcoInput& L) {
+  aeroelastic::NonlinearOptions no;
+  no.structural_nonlinearity = L.structural_nonlinearity;
+  no.stall_nonlinearity = L.stall_nonlinearity;
+  no.gravity = L.gravity;
+  no.drag = L.drag;
+  no.geometric_twist = L.geometric_twist;
+  no.stalled_moment = L.stalled_moment;
+  no.stalled_moment_ramp_deg = L.stalled_moment_ramp_deg;
+  no.drag_cd0 = L.drag_cd0;
+  no.drag_per_deg2 = L.drag_per_deg2;
+  no.stall_r_squared = L.stall_r_squared;
+  no.structural_quartic = L.structural_quartic;
+  return no;
+}
+
 aeroelastic::FeWing read_fe_structure(const AeroInput& in) {
   if (in.structure_model.empty()) throw InputError(in.file.string(), 0, "no [structure] model given");
   const fem::Model model = read_model(in.structure_model);

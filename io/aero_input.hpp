@@ -3,11 +3,13 @@
 // docs/aeroelastic.md). Every unknown key, wrong type or out-of-range value is an InputError
 // with file and line. ONERA coefficient files (aeroelastic/data/onera/*.toml) are read here too.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "aeroelastic/beam_wing.hpp"
 #include "aeroelastic/fe_wing.hpp"
+#include "aeroelastic/nonlinear_wing.hpp"
 #include "aeroelastic/section_aero.hpp"
 #include "aeroelastic/static_lift.hpp"
 #include "aeroelastic/time_integration.hpp"
@@ -86,6 +88,19 @@ AeroInput read_aero_input(const std::filesystem::path& path);
 // and samples, [structure] damping, modes, chord, stations); the [store] aerodynamics keys are
 // carried over. Mode-count errors point at [modes] (or [structure]) of the AERO.toml.
 aeroelastic::FeWing read_fe_structure(const AeroInput& in);
+
+// The structure an lco run uses, for time marching and harmonic balance alike: the uniform-beam
+// modes of [wing], or the FE model of [structure] (read_fe_structure: solved once, its equivalent
+// beam gives beta = EI_lag - EI_flap for the nonlinear couplings).
+struct LcoStructure {
+  std::optional<aeroelastic::FeWing> fe;
+  modal::ModalBasis basis;
+  aeroelastic::BeamWing wing;
+};
+LcoStructure read_lco_structure(const AeroInput& in);
+
+// The nonlinear-model switches and constants of [lco].
+aeroelastic::NonlinearOptions nonlinear_options(const LcoInput& lco);
 
 // An ONERA coefficient file: keys name, source, a0, s, k_v, sigma, lambda + alpha (one term) or
 // lags = [[A, b], ...], s_m, sigma_m, k_vm, [stall] a0 a2 r0 r2 e0 e2.
