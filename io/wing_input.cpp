@@ -113,12 +113,14 @@ meshes::WingParams read_wing_params(const toml::table& root, const std::string& 
     p.with_store = seen.count("store");
   }
 
-  const toml::table* spar = r.table("spar", {"model", "step_depth", "width", "thickness", "notch_length"});
+  const toml::table* spar =
+      r.table("spar", {"model", "step_depth", "width", "thickness", "notch_length", "notches_per_bay"});
   p.spar_model = r.part_model(spar, "spar", p.spar_model);
   r.number(spar, "spar", "step_depth", p.step_depth);
   r.number(spar, "spar", "width", p.spar_width);
   r.number(spar, "spar", "thickness", p.spar_thickness);
   r.number(spar, "spar", "notch_length", p.notch_length);
+  r.integer(spar, "spar", "notches_per_bay", p.notches_per_bay);
 
   const toml::table* ribs = r.table("ribs", {"model", "count", "thickness"});
   p.rib_model = r.part_model(ribs, "ribs", p.rib_model);
@@ -126,7 +128,7 @@ meshes::WingParams read_wing_params(const toml::table& root, const std::string& 
   r.number(ribs, "ribs", "thickness", p.rib_thickness);
 
   const toml::table* balsa =
-      r.table("balsa", {"bond", "rib_bond", "clamp_at_root", "elasticity", "grain", "E", "nu", "E_x", "E_y", "E_z", "G_xy",
+      r.table("balsa", {"bond", "rib_bond", "segments", "corner_points", "clamp_at_root", "elasticity", "grain", "E", "nu", "E_x", "E_y", "E_z", "G_xy",
                         "G_xz", "G_yz", "nu_xy", "nu_xz", "nu_yz"});
   // Balsa elasticity: "orthotropic" (default; grain along balsa.grain, every constant the Wood Handbook
   // ratio times E along the grain, each may be set one by one) or "isotropic" (E, nu; the dissertation's).
@@ -178,6 +180,16 @@ meshes::WingParams read_wing_params(const toml::table& root, const std::string& 
     else r.fail(*n, "unknown balsa.rib_bond \"" + rib_bond + "\" (allowed: none, perfect)");
   }
   r.boolean(balsa, "balsa", "clamp_at_root", p.clamp_balsa_at_root);
+  std::string segments;
+  if (const toml::node* n = r.string(balsa, "balsa", "segments", segments)) {
+    if (segments == "block") p.balsa_segments = meshes::BalsaSegments::Block;
+    else if (segments == "bays") p.balsa_segments = meshes::BalsaSegments::Bays;
+    else r.fail(*n, "unknown balsa.segments \"" + segments + "\" (allowed: block, bays)");
+    if (p.with_ribs)
+      r.fail(*n, "balsa.segments is for a wing without ribs; with ribs the fairing segments are balsa.rib_bond's "
+                 "(\"none\": separate segments, \"perfect\": one block)");
+  }
+  r.integer(balsa, "balsa", "corner_points", p.corner_points);
 
   const toml::table* store = r.table("store", {"mass", "inertia_torsion", "inertia_chordwise"});
   r.number(store, "store", "mass", p.store_mass);

@@ -5,6 +5,9 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <set>
 #include <unordered_map>
 
@@ -42,7 +45,8 @@ Detachment detach_parts(const WingParams& p, fem::Mesh& mesh) {
   // balsa.rib_bond = "none": the fairing of each bay is a separate segment. Cut the balsa at the rib
   // planes (shell ribs: the stations x_k, the tip rib included; solid ribs: both slab faces), with no
   // tie; it then holds on to the spar only (shared nodes or the ties below).
-  if (p.with_balsa && p.with_ribs && p.balsa_rib_bond == BalsaRibBond::None) {
+  // Without ribs, balsa.segments = "bays" cuts at the rib stations the same way.
+  if (p.balsa_cut_at_ribs()) {
     const Layout lay = make_layout(p);
     std::vector<double> planes;
     if (solid_ribs)
@@ -56,6 +60,52 @@ Detachment detach_parts(const WingParams& p, fem::Mesh& mesh) {
     // The root face group (if any) follows the balsa's nodes; it lies at x = 0, never on a rib plane.
   }
   return d;
+}
+
+// balsa.corner_points = k: in each rib bay, on each of the spar's four outermost corner lines
+// (y = +/- b_s / 2, z = +/- t_s / 2, taken from the balsa's corner lines, balsa_spar_corners), the k
+// balsa nodes nearest to x_{i-1} + (j + 1/2) bay / k, j = 0..k-1 (strictly inside the bay, so a node
+// on a rib cut plane is never shared between two segments). Each becomes a Point1 element; the tie
+// makes its displacement that of the spar surface below it: constraint equations at a few points.
+// A bay with no such node (notches over the whole bay) is bad input.
+std::vector<fem::Element> corner_points(const WingParams& p, const fem::Mesh& mesh, const std::string& source) {
+  const double hb = p.spar_width / 2, ht = p.spar_thickness / 2, tol = 1e-6 * p.span;
+  const double bay = p.bay_length();
+  const int k = p.corner_points;
+  // [bay][corner] -> nodes on that outer corner line inside the bay
+  std::vector<std::array<std::vector<int>, 4>> lines(p.rib_count);
+  std::set<int> seen;
+  for (int e : fem::group_elements(mesh, "balsa_spar_corners"))
+    for (int n : mesh.elements[e].nodes) {
+      if (!seen.insert(n).second) continue;
+      const Eigen::Vector3d& X = mesh.nodes[n];
+      if (std::abs(std::abs(X.y()) - hb) > tol || std::abs(std::abs(X.z()) - ht) > tol) continue;
+      const int b = std::clamp(int(std::floor(X.x() / bay)), 0, p.rib_count - 1);
+      if (X.x() <= b * bay + tol || X.x() >= (b + 1) * bay - tol) continue;
+      lines[b][(X.y() > 0 ? 1 : 0) + (X.z() > 0 ? 2 : 0)].push_back(n);
+    }
+  std::vector<fem::Element> out;
+  for (int b = 0; b < p.rib_count; ++b)
+    for (int c = 0; c < 4; ++c) {
+      const std::vector<int>& ns = lines[b][c];
+      if (ns.empty())
+        throw InputError(source, 0,
+                         "balsa.corner_points: no node on the spar's outer corner line (y = " +
+                             std::string(c % 2 ? "+" : "-") + "b_s/2, z = " + (c / 2 ? "+" : "-") +
+                             "t_s/2) inside rib bay " + std::to_string(b + 1) + " (x " + std::to_string(b * bay) +
+                             " to " + std::to_string((b + 1) * bay) +
+                             " m): the notches cover the bay; use balsa.corner_points = 0 or shorter notches");
+      std::set<int> chosen;
+      for (int j = 0; j < k; ++j) {
+        const double target = b * bay + (j + 0.5) * bay / k;
+        int best = ns.front();
+        for (int n : ns)
+          if (std::abs(mesh.nodes[n].x() - target) < std::abs(mesh.nodes[best].x() - target)) best = n;
+        chosen.insert(best);
+      }
+      for (int n : chosen) out.push_back({fem::ElementType::Point1, {n}});
+    }
+  return out;
 }
 
 // Interface face groups of the balsa and solid ribs in the spar slot, and the ties of the bonds.
@@ -108,7 +158,14 @@ void add_interfaces(const WingParams& p, const Detachment& d, const std::string&
         break;
       case BalsaBond::SlipThinEdges: tie("balsa_spar_wide", wide_master); break;
       case BalsaBond::SlipWideFaces: tie("balsa_spar_thin", thin_master); break;
-      case BalsaBond::Corners: tie("balsa_spar_corners", wide_master); break;
+      case BalsaBond::Corners:
+        if (p.corner_points > 0) {
+          fem::add_group(mesh, "balsa_spar_corner_points", 0, corner_points(p, mesh, source));
+          tie("balsa_spar_corner_points", wide_master);
+        } else {
+          tie("balsa_spar_corners", wide_master);
+        }
+        break;
     }
   }
   if (shell_spar && solid_ribs) {
@@ -171,7 +228,9 @@ void add_sections_supports_store(const WingParams& p, const std::string& source,
 WingMasses analytic_masses(const WingParams& p) {
   WingMasses m;
   const double b = p.spar_width, t = p.spar_thickness, w = p.notch_width();
-  const double notch_area = p.step_depth > 0 ? p.rib_count * p.notch_length * (b - w) : 0.0;  // x-y plane
+  const double notch_area =
+      p.step_depth > 0 ? p.rib_count * p.notches_per_bay * std::min(p.notch_length, p.bay_length() / p.notches_per_bay) * (b - w)
+                       : 0.0;  // x-y plane
   m.spar = (p.span * b - notch_area) * t * p.steel.rho;
   const double a_naca = naca0012_area(p.chord), a_slot = b * t;
   const bool solid_ribs = p.with_ribs && p.rib_model == PartModel::Solid;

@@ -13,7 +13,7 @@ Layout make_layout(const WingParams& p) {
   for (int k = 1; k <= p.rib_count; ++k) {
     const double x = k * bay;
     lay.rib_x.push_back(x);
-    if (p.with_ribs) {
+    if (p.with_ribs || p.balsa_cut_at_ribs()) {  // without ribs: a station break for the balsa cut
       if (solid_ribs) {
         // The tip rib is flush with the tip; the others are centred on x_k.
         const double a = (k == p.rib_count) ? L - p.rib_thickness : x - p.rib_thickness / 2;
@@ -26,10 +26,16 @@ Layout make_layout(const WingParams& p) {
       }
     }
     if (p.step_depth > 0) {
-      const double xc = x - bay / 2;
-      lay.notches.emplace_back(xc - p.notch_length / 2, xc + p.notch_length / 2);
-      br.push_back(xc - p.notch_length / 2);
-      br.push_back(xc + p.notch_length / 2);
+      // notches_per_bay notches, each centred in its sub-bay of bay / k; contiguous when k l_N = bay
+      // (the notch is clipped to its sub-bay against round-off in the validated k l_N <= bay).
+      const int k_n = p.notches_per_bay;
+      const double sub = bay / k_n, half = std::min(p.notch_length, sub) / 2;
+      for (int j = 0; j < k_n; ++j) {
+        const double xc = x - bay + (j + 0.5) * sub;
+        lay.notches.emplace_back(xc - half, xc + half);
+        br.push_back(xc - half);
+        br.push_back(xc + half);
+      }
     }
   }
   std::sort(br.begin(), br.end());

@@ -43,6 +43,7 @@ std::string mesh_key(const WingParams& p, const std::string& source) {
   add(s, "spar_thickness", p.spar_thickness);  // the balsa's slot, also for a shell spar
   add(s, "step_depth", p.step_depth);
   add(s, "notch_length", p.notch_length);
+  add(s, "notches_per_bay", p.notches_per_bay);
   add(s, "rib_model", double(int(p.rib_model)));
   add(s, "rib_count", p.rib_count);
   const bool solid_ribs = p.with_ribs && p.rib_model == PartModel::Solid;
@@ -50,6 +51,8 @@ std::string mesh_key(const WingParams& p, const std::string& source) {
   add(s, "balsa_bond", double(int(p.balsa_bond)));
   add(s, "balsa_rib_bond", double(int(p.balsa_rib_bond)));
   add(s, "clamp_balsa_at_root", p.clamp_balsa_at_root);
+  add(s, "balsa_segments", double(int(p.balsa_segments)));
+  add(s, "corner_points", p.corner_points);
   add(s, "order", p.order);
   add(s, "span_size", p.span_size);
   add(s, "width_elements", p.width_elements);

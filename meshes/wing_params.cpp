@@ -21,6 +21,7 @@ const char* to_string(BalsaBond b) {
 }
 
 const char* to_string(BalsaRibBond b) { return b == BalsaRibBond::None ? "none" : "perfect"; }
+const char* to_string(BalsaSegments s) { return s == BalsaSegments::Block ? "block" : "bays"; }
 
 const std::vector<ParamInfo>& wing_param_info() {
   static const std::vector<ParamInfo> info = {
@@ -35,6 +36,8 @@ const std::vector<ParamInfo>& wing_param_info() {
       {"spar.step_depth", "d_N = notch depth / (b_s / 2), 0 <= d_N < 1", false, "seed (0.5 on the experimental wing)"},
       {"spar.notch_length", "spanwise length of each notch, m", true,
        "assumed (one notch per rib bay, centred between ribs)"},
+      {"spar.notches_per_bay", "notches in each rib bay, centred in equal sub-bays (notched fraction n k l_N / L)",
+       true, "assumed (1; the dissertation's step distribution was lost with its Fig. 2.2)"},
       {"ribs.model", "\"shell\" (mid-plane at x_k) or \"solid\"", false, "seed 2.2"},
       {"ribs.count", "number of ribs n, at x = k L / n (also the number of notch bays)", true, "assumed (10)"},
       {"ribs.thickness", "rib thickness, m", true, "assumed (1.59 mm)"},
@@ -42,6 +45,10 @@ const std::vector<ParamInfo>& wing_param_info() {
       {"balsa.rib_bond", "none (separate fairing segments between the ribs) | perfect (continuous through the ribs)",
        true, "assumed none: real fairings are separate segments; perfect contradicts seed 2.2.3 (docs/wing-model.md)"},
       {"balsa.clamp_at_root", "also clamp the balsa root face", true, "assumed (false: only the spar is clamped)"},
+      {"balsa.segments", "without ribs: block (one fairing) | bays (cut at the rib stations, free faces)", true,
+       "assumed block (Fig. 2.5's fairing; the dissertation does not say)"},
+      {"balsa.corner_points", "bond corners: 0 = along the whole corner lines, k = k nodes per bay per outer corner",
+       false, "seed 2.2.3 (\"outermost corner points\"; their number is not given)"},
       {"store.mass", "tip store mass M, kg", false, "public"},
       {"store.inertia_torsion", "store inertia about the span axis I_phi, kg m^2", false, "public"},
       {"store.inertia_chordwise", "extra rotary inertia about y split over the two points, kg m^2", true,
@@ -77,7 +84,10 @@ std::vector<std::string> wing_assumptions(const WingParams& p) {
   };
   std::vector<std::string> out;
   out.push_back(fmt("spar.thickness", p.spar_thickness, "gives spar EI1 = 0.434 N m^2"));
-  if (p.step_depth > 0) out.push_back(fmt("spar.notch_length", p.notch_length, "one notch per bay, centred"));
+  if (p.step_depth > 0) {
+    out.push_back(fmt("spar.notch_length", p.notch_length, "notches centred in equal sub-bays"));
+    out.push_back(fmt("spar.notches_per_bay", p.notches_per_bay, "notched fraction n k l_N / L"));
+  }
   out.push_back(fmt("ribs.count", p.rib_count, "ribs at x = k L / n, also the notch bays"));
   if (p.with_ribs) out.push_back(fmt("ribs.thickness", p.rib_thickness, "1.59 mm"));
   if (p.with_balsa)
@@ -141,7 +151,14 @@ std::vector<ParamProblem> validate_wing_params(const WingParams& p) {
   if (!(p.spar_thickness > 0)) bad("spar.thickness", "spar thickness must be > 0");
   if (!(p.step_depth >= 0.0 && p.step_depth < 1.0))
     bad("spar.step_depth", "step depth d_N must satisfy 0 <= d_N < 1, got " + num(p.step_depth));
-  if (!(p.notch_length > 0)) bad("spar.notch_length", "notch length must be > 0");
+  if (!(p.notch_length > 0)) bad("spar.notch_length", "notch length must be > 0, got " + num(p.notch_length));
+  if (p.notches_per_bay < 1)
+    bad("spar.notches_per_bay", "notches per bay must be >= 1, got " + std::to_string(p.notches_per_bay));
+  if (p.corner_points < 0)
+    bad("balsa.corner_points", "corner points must be >= 0 (0 = whole corner lines), got " +
+                                   std::to_string(p.corner_points));
+  else if (p.corner_points > 0 && p.balsa_bond != BalsaBond::Corners)
+    bad("balsa.corner_points", "balsa.corner_points needs balsa.bond = \"corners\"");
   if (p.rib_count < 1) bad("ribs.count", "rib count must be >= 1, got " + std::to_string(p.rib_count));
   if (!(p.rib_thickness > 0)) bad("ribs.thickness", "rib thickness must be > 0");
   if (!out.empty()) return out;
@@ -151,9 +168,30 @@ std::vector<ParamProblem> validate_wing_params(const WingParams& p) {
   if (bay <= 2.0 * p.rib_thickness)
     bad("ribs.count", std::to_string(p.rib_count) + " ribs do not fit the span: bay " + num(bay) +
                           " m is not longer than twice the rib thickness " + num(p.rib_thickness) + " m");
-  else if (p.step_depth > 0 && p.notch_length >= bay - 2.0 * p.rib_thickness)
-    bad("spar.notch_length", "notch length " + num(p.notch_length) + " m does not fit in a rib bay of " + num(bay) +
-                                 " m (leave at least one rib thickness on each side)");
+  else {
+    // Notches centred in equal sub-bays of bay / k; contiguous notches (k l_N = bay: the whole span
+    // notched) are allowed with shell ribs or none; solid rib slabs need one rib thickness clear.
+    const double sub = bay / p.notches_per_bay, slack = 1e-9 * bay;
+    const bool solid_ribs = p.with_ribs && p.rib_model == PartModel::Solid;
+    if (p.notch_length > bay + slack)
+      bad("spar.notch_length", "notch length " + num(p.notch_length) + " m is longer than a rib bay of " + num(bay) + " m");
+    else if (p.notch_length > sub + slack)
+      bad("spar.notches_per_bay", std::to_string(p.notches_per_bay) + " notches of " + num(p.notch_length) +
+                                      " m do not fit in a rib bay of " + num(bay) + " m (at most " +
+                                      std::to_string(int(std::floor(bay / p.notch_length * (1 + 1e-9)))) + ")");
+    else if (solid_ribs && p.notch_length >= sub - 2.0 * p.rib_thickness)
+      bad(p.notches_per_bay > 1 ? "spar.notches_per_bay" : "spar.notch_length",
+          std::to_string(p.notches_per_bay) + " notch(es) of " + num(p.notch_length) + " m do not fit in a rib bay of " +
+              num(bay) + " m with solid ribs (leave at least one rib thickness on each side of every notch)");
+  }
+  // Point corner bonds need the spar's outer corners inside every bay (predicted here for the line
+  // number; the builder finds the nodes and refuses a bay without any the same way).
+  if (out.empty() && p.corner_points > 0 && p.with_balsa && p.step_depth > 0 &&
+      p.notches_per_bay * p.notch_length >= p.bay_length() * (1 - 1e-9))
+    bad("balsa.corner_points", "no corner nodes found: the notches cover every rib bay (" +
+                                   std::to_string(p.notches_per_bay) + " x " + num(p.notch_length) +
+                                   " m per bay of " + num(p.bay_length()) +
+                                   " m), so the spar has no outer corner line to bond the balsa's points to");
   // The slotted spar must lie inside the profile at its edges.
   const double a = p.spar_axis_chord_fraction;
   for (double y : {-p.spar_width / 2, p.spar_width / 2}) {

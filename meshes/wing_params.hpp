@@ -32,9 +32,15 @@ fem::Orthotropic balsa_wood_handbook(double E_L, BalsaGrain grain);
 //   Perfect: the balsa shares its nodes with the rib faces on both sides, i.e. one continuous beam.
 enum class BalsaRibBond { None, Perfect };
 
+// Without ribs (wing.components without "ribs"): the fairing as one block along the span, or cut into
+// separate segments at the rib stations x_k = k L / n with free (unbonded) faces, like rib_bond = none.
+// With ribs the segments are balsa.rib_bond's.
+enum class BalsaSegments { Block, Bays };
+
 const char* to_string(PartModel m);
 const char* to_string(BalsaBond b);
 const char* to_string(BalsaRibBond b);
+const char* to_string(BalsaSegments s);
 
 struct WingParams {
   // [wing]
@@ -51,6 +57,8 @@ struct WingParams {
   double spar_thickness = 0.00127;  // t_s, m (assumed)
   double step_depth = 0.5;          // d_N: notch depth / (b_s / 2), 0 <= d_N < 1
   double notch_length = 0.0127;     // spanwise length of each notch, m (assumed)
+  int notches_per_bay = 1;          // notches in each rib bay, centred in equal sub-bays (assumed 1);
+                                    // notched fraction of the span = n notches_per_bay notch_length / L
 
   // [ribs]
   PartModel rib_model = PartModel::Shell;
@@ -61,6 +69,11 @@ struct WingParams {
   BalsaBond balsa_bond = BalsaBond::Perfect;
   BalsaRibBond balsa_rib_bond = BalsaRibBond::None;  // docs/wing-model.md: why None is the default
   bool clamp_balsa_at_root = false;  // false: only the spar is clamped at x = 0 (assumed)
+  BalsaSegments balsa_segments = BalsaSegments::Block;  // without ribs only (see BalsaSegments)
+  // balsa_bond = Corners: 0 ties the balsa along every corner line of the spar slot (whole edges);
+  // k > 0 ties only k nodes per rib bay on each of the spar's four outermost corner lines
+  // (y = +/- b_s / 2, z = +/- t_s / 2), evenly spaced: the dissertation's "outermost corner points".
+  int corner_points = 0;
 
   // [store]
   double store_mass = 0.0417;               // M, kg
@@ -91,6 +104,13 @@ struct WingParams {
 
   double store_x_position() const { return store_x < 0.0 ? span : store_x; }
   double notch_width() const { return spar_width * (1.0 - step_depth); }  // spar width in a notch
+  double bay_length() const { return span / rib_count; }
+  // Fraction of the span that is notched (when step_depth > 0): n notches_per_bay notch_length / L.
+  double notched_fraction() const { return rib_count * notches_per_bay * notch_length / span; }
+  // The balsa is cut into separate segments at the rib stations (rib_bond none with ribs, segments bays without).
+  bool balsa_cut_at_ribs() const {
+    return with_balsa && (with_ribs ? balsa_rib_bond == BalsaRibBond::None : balsa_segments == BalsaSegments::Bays);
+  }
 };
 
 // One TOML key of the [wing] model description.

@@ -5,6 +5,7 @@
 
 #include "fem/errors.hpp"
 #include "io/wing_input.hpp"
+#include "meshes/wing_layout.hpp"
 
 using namespace halewing;
 
@@ -105,8 +106,83 @@ TEST(WingInput, RibCountMustFitTheSpan) {
 }
 
 TEST(WingInput, NotchLongerThanBay) {
-  // Bay 45.08 mm minus two rib thicknesses = 41.9 mm < 50 mm.
-  expect_error("[wing]\n[spar]\nstep_depth = 0.5\nnotch_length = 0.05\n", 4, "does not fit in a rib bay");
+  // Bay 0.4508 / 10 = 45.08 mm < 50 mm.
+  expect_error("[wing]\n[spar]\nstep_depth = 0.5\nnotch_length = 0.05\n", 4, "longer than a rib bay");
+  // Solid ribs: 45.08 mm minus two rib thicknesses = 41.9 mm < 42 mm.
+  expect_error("[wing]\n[spar]\nstep_depth = 0.5\nnotch_length = 0.042\n[ribs]\nmodel = \"solid\"\n", 4,
+               "leave at least one rib thickness");
+}
+
+// The notch layout keys (issue 26): notch_length x notches_per_bay per bay, from the assumed 28 % of the
+// span up to the whole span; the bad-input rows name the key's line.
+TEST(WingInput, NotchLayoutKeys) {
+  const auto d = read("[wing]\n");
+  EXPECT_EQ(d.notches_per_bay, 1);
+  EXPECT_NEAR(d.notched_fraction(), 10 * 0.0127 / 0.4508, 1e-15);  // 0.2817
+  const auto q = read("[wing]\n[spar]\nnotch_length = 0.00635\nnotches_per_bay = 4\n");
+  EXPECT_EQ(q.notches_per_bay, 4);
+  EXPECT_NEAR(q.notched_fraction(), 2 * 0.2817, 1e-4);
+  // Contiguous notches (10 x 45.08 mm = the span) with shell ribs: the whole span notched.
+  const auto full = read("[wing]\n[spar]\nnotch_length = 0.04508\n");
+  EXPECT_NEAR(full.notched_fraction(), 1.0, 1e-12);
+  expect_error("[wing]\n[spar]\nnotch_length = 0.0127\nnotches_per_bay = 4\n", 4, "4 notches of 0.0127 m do not fit");
+  expect_error("[wing]\n[spar]\nnotch_length = 0.0127\nnotches_per_bay = 4\n", 4, "(at most 3)");
+  expect_error("[wing]\n[spar]\nnotches_per_bay = 0\n", 3, "notches per bay must be >= 1");
+  expect_error("[wing]\n[spar]\nnotches_per_bay = -2\n", 3, "notches per bay must be >= 1");
+  expect_error("[wing]\n[spar]\nnotches_per_bay = 1.5\n", 3, "must be an integer");
+  expect_error("[wing]\n[spar]\nnotch_length = 0\n", 3, "notch length must be > 0");
+  expect_error("[wing]\n[spar]\nnotch_length = -0.01\n", 3, "notch length must be > 0");
+  // Solid ribs need one rib thickness clear on each side of every notch: 2 x 19 mm in sub-bays of 22.54 mm
+  // leave 3.5 mm, 2 x 21 mm leave 1.54 mm < 2 x 1.59 mm.
+  EXPECT_NO_THROW(read("[wing]\n[spar]\nnotch_length = 0.019\nnotches_per_bay = 2\n[ribs]\nmodel = \"solid\"\n"));
+  expect_error("[wing]\n[spar]\nnotch_length = 0.021\nnotches_per_bay = 2\n[ribs]\nmodel = \"solid\"\n", 4,
+               "with solid ribs");
+}
+
+// The layout of those keys: k notches centred in the sub-bays of bay / k, notched span = n k l_N.
+TEST(WingInput, NotchLayoutGeometry) {
+  for (auto [len, k] : {std::pair{0.0127, 1}, std::pair{0.00635, 2}, std::pair{0.011, 4}, std::pair{0.04508, 1},
+                        std::pair{0.02254, 2}}) {
+    auto p = read("[wing]\n");
+    p.notch_length = len;
+    p.notches_per_bay = k;
+    const meshes::Layout lay = meshes::make_layout(p);
+    ASSERT_EQ(int(lay.notches.size()), 10 * k);
+    const double bay = 0.04508, sub = bay / k;
+    for (int i = 0; i < 10 * k; ++i) {
+      EXPECT_NEAR(0.5 * (lay.notches[i].first + lay.notches[i].second), (i + 0.5) * sub, 1e-12);
+      EXPECT_NEAR(lay.notches[i].second - lay.notches[i].first, len, 1e-12);
+    }
+    double notched = 0;
+    for (const meshes::Segment& s : lay.segs) {
+      if (s.kind == meshes::SegKind::Notch) notched += s.x1 - s.x0;
+      EXPECT_GT(s.x1 - s.x0, 1e-9);
+    }
+    EXPECT_NEAR(notched / p.span, p.notched_fraction(), 1e-12) << len << " x " << k;
+  }
+}
+
+// Balsa segments without ribs and point corner bonds: keys and bad input.
+TEST(WingInput, BalsaSegmentsAndCornerPoints) {
+  const auto d = read("[wing]\n");
+  EXPECT_EQ(d.balsa_segments, meshes::BalsaSegments::Block);
+  EXPECT_EQ(d.corner_points, 0);
+  const auto b = read("[wing]\ncomponents = [\"spar\", \"balsa\"]\n[balsa]\nsegments = \"bays\"\n");
+  EXPECT_EQ(b.balsa_segments, meshes::BalsaSegments::Bays);
+  EXPECT_TRUE(b.balsa_cut_at_ribs());
+  EXPECT_TRUE(d.balsa_cut_at_ribs());  // ribs with rib_bond none
+  const auto c = read("[wing]\n[balsa]\nbond = \"corners\"\ncorner_points = 3\n");
+  EXPECT_EQ(c.corner_points, 3);
+  expect_error("[wing]\n[balsa]\nsegments = \"bays\"\n", 3, "balsa.segments is for a wing without ribs");
+  expect_error("[wing]\ncomponents = [\"spar\", \"balsa\"]\n[balsa]\nsegments = \"cut\"\n", 4,
+               "unknown balsa.segments");
+  expect_error("[wing]\n[balsa]\ncorner_points = 2\n", 3, "needs balsa.bond = \"corners\"");
+  expect_error("[wing]\n[balsa]\nbond = \"corners\"\ncorner_points = -1\n", 4, "corner points must be >= 0");
+  // A corner bond with no nodes found: contiguous notches leave no outer corner line in any bay.
+  expect_error("[wing]\n[spar]\nnotch_length = 0.04508\n[balsa]\nbond = \"corners\"\ncorner_points = 2\n", 6,
+               "no corner nodes found");
+  EXPECT_NO_THROW(read("[wing]\n[spar]\nstep_depth = 0\nnotch_length = 0.04508\n[balsa]\nbond = \"corners\"\n"
+                       "corner_points = 2\n"));
 }
 
 TEST(WingInput, ComponentsWithoutSpar) {
