@@ -113,7 +113,11 @@ bool read_solver(const toml::table& root, const std::string& file, fem::SolverSe
   const toml::table* t = n->as_table();
   if (!t) throw InputError(where(file, *n), "[solver] must be a table");
   check_keys(*t, file, "solver",
-             {"modes", "shift_hz", "tolerance", "allow_rigid_body_modes", "ordering", "lanczos_vectors", "profile"});
+             {"modes", "shift_hz", "tolerance", "allow_rigid_body_modes", "ordering", "lanczos_vectors", "profile",
+              "backend"});
+  // backend: the modal solver of `halewing modes` (app/cmd_modes.cpp reads it; docs/parallel.md).
+  if (const std::string b = get_string(*t, file, "backend", "cholmod"); b != "cholmod" && b != "petsc")
+    throw InputError(where(file, *t->get("backend")), "backend must be \"cholmod\" or \"petsc\"");
   s.where = where(file, *t);
   s.modes = get_int(*t, file, "modes", s.modes);
   if (s.modes < 1) throw InputError(where(file, *t->get("modes")), "modes must be at least 1");

@@ -24,3 +24,10 @@ halewing_area_tests(aeroelastic halewing_aeroelastic)
 halewing_area_tests(calibration halewing_calibration halewing_io halewing_meshes)
 halewing_area_tests(meshes halewing_meshes halewing_io)
 halewing_area_tests(app halewing_io halewing_meshes ${VTK_LIBRARIES} nlohmann_json::nlohmann_json)
+# tests/parallel: the PETSc backend (with it: linked with halewing_parallel, mpirun -np 1 and 2);
+# without it only the "built without PETSc" message path is checked.
+if(HALEWING_WITH_PETSC)
+  halewing_area_tests(parallel halewing_parallel halewing_io halewing_meshes nlohmann_json::nlohmann_json)
+else()
+  halewing_area_tests(parallel halewing_io halewing_meshes nlohmann_json::nlohmann_json)
+endif()

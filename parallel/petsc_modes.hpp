@@ -1,0 +1,47 @@
+#pragma once
+// The PETSc + SLEPc modal backend (`halewing modes --backend petsc`, docs/parallel.md): the same
+// problem as modal::run_modal (K x = lambda M x on the reduced DOFs u_full = T u_reduced of
+// fem::build_dof_system, lowest modes by shift-invert about sigma = -(2 pi shift_hz)^2), solved on
+// every rank of PETSC_COMM_WORLD:
+//  - every rank holds the model (each reads MODEL.toml itself) and the serial DOF map and T;
+//  - rank r owns the contiguous block of reduced DOFs PETSc's default split gives it (rows of a
+//    MATMPIAIJ matrix, preallocated exactly from the element blocks that touch those rows);
+//  - each element (and point mass) is assembled by one rank only - the owner of the middle DOF of
+//    its reduced block - as T_e^T K_e T_e, the serial assembler's reduction, added with MatSetValues
+//    (entries of rows owned elsewhere travel in MatAssemblyBegin/End);
+//  - SLEPc Krylov-Schur, STSINVERT at sigma, KSPPREONLY + PCCHOLESKY + MATSOLVERMUMPS (the
+//    distributed factorization), then the serial path's two passes of inverse iteration +
+//    Rayleigh-Ritz and its checks: mass normalisation, the energy-norm residual
+//    sqrt(r^T A^{-1} r / x^T A x) with r = K x - lambda M x summed in extended precision, the
+//    Euclidean residual, round-off levels, the residual limit max(1e-5, sqrt(tolerance));
+//  - eigenvectors gathered to rank 0, which expands them with T for the serial writers.
+#include <vector>
+
+#include "fem/model.hpp"
+#include "modal/modal_analysis.hpp"
+
+namespace halewing::parallel {
+
+struct PetscSolveInfo {
+  int ranks = 1;
+  std::vector<int> rows_per_rank;      // reduced DOFs owned by each rank
+  std::vector<int> kernels_per_rank;   // elements + point masses each rank assembled
+  long matrix_nonzeros = 0;            // of K, both triangles
+  int restarts = 0;                    // Krylov-Schur iterations (restarts)
+  int converged = 0;                   // eigenpairs SLEPc converged, guards included
+  std::vector<double> peak_rss_mb;     // per rank, at the end of the solve
+};
+
+// Largest rank count the model can use: every rank must own reduced DOFs and assemble at least one
+// element. `model` as read; does not need MPI.
+int max_ranks(const fem::Model& model);
+
+// Collective over PETSC_COMM_WORLD (parallel::start() first); every rank passes the same model.
+// On rank 0 the result is complete (frequencies, residuals, shapes, reduced_shapes, system.dofs and
+// the masses; system.K and system.M stay empty: they were distributed). On the other ranks it has
+// the eigenvalues, frequencies and residuals only. Errors are agreed between the ranks
+// (parallel::agree): InputError (more modes than DOFs, more ranks than the model can use, a bad
+// element) -> exit 2, SolverError (singular model, no convergence, a residual above the limit) -> 3.
+modal::ModalResult run_modal_petsc(const fem::Model& model, int modes = 0, PetscSolveInfo* info = nullptr);
+
+}  // namespace halewing::parallel
