@@ -1,38 +1,12 @@
 #include "modal/fe_basis.hpp"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
+#include "modal/polynomial_fit.hpp"
+
 namespace halewing::modal {
 namespace {
-
-// Least squares for the coefficients of xi^k, k = first..p, at the station points.
-std::vector<double> fit(const std::vector<double>& xi, const std::vector<double>& f, int first, int p, double& rms) {
-  const int n = int(xi.size()), m = p - first + 1;
-  Eigen::MatrixXd A(n, m);
-  Eigen::VectorXd b(n);
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < m; ++k) A(i, k) = std::pow(xi[i], first + k);
-    b(i) = f[i];
-  }
-  const Eigen::VectorXd c = A.colPivHouseholderQr().solve(b);
-  rms = n > 0 ? std::sqrt((A * c - b).squaredNorm() / n) : 0.0;
-  std::vector<double> out(p + 1, 0.0);
-  for (int k = 0; k < m; ++k) out[first + k] = c(k);
-  return out;
-}
-
-// d^r/dx^r of sum c_k xi^k at xi, x = L xi.
-double eval(const std::vector<double>& c, double xi, int r, double L) {
-  double s = 0;
-  for (int k = r; k < int(c.size()); ++k) {
-    double f = 1;
-    for (int j = 0; j < r; ++j) f *= (k - j);
-    s += c[k] * f * std::pow(xi, k - r);
-  }
-  return s / std::pow(L, r);
-}
 
 ModeKind kind_of(const std::string& label) {
   if (label.size() < 2) return ModeKind::Other;
@@ -86,10 +60,12 @@ FeBasis fe_modal_basis(const fem::Model& model, const ModalResult& result, const
     const SpanwiseShape& s = ids[idx].shape;
     std::vector<double> xi;
     for (double x : s.x) xi.push_back(x / L);
-    PolynomialShape poly;
-    poly.w = fit(xi, s.w, 2, o.polynomial_order, poly.fit_rms_w);
-    poly.v = fit(xi, s.v, 2, o.polynomial_order, poly.fit_rms_v);
-    poly.phi = fit(xi, s.phi, 1, o.polynomial_order, poly.fit_rms_phi);
+    // Clamped root: w, v from xi^2 up, phi from xi^1 up, on xi in [0, 1].
+    const LegendreFit fw = fit_legendre(xi, s.w, o.polynomial_order, 2, 0.0, 1.0);
+    const LegendreFit fv = fit_legendre(xi, s.v, o.polynomial_order, 2, 0.0, 1.0);
+    const LegendreFit fp = fit_legendre(xi, s.phi, o.polynomial_order, 1, 0.0, 1.0);
+    PolynomialShape poly{fw.monomial_coefficients(), fv.monomial_coefficients(), fp.monomial_coefficients(),
+                         fw.rms, fv.rms, fp.rms};
     SampledMode m;
     m.kind = kind_of(ids[idx].label);
     m.label = ids[idx].label;
@@ -102,10 +78,10 @@ FeBasis fe_modal_basis(const fem::Model& model, const ModalResult& result, const
     for (int i = 0; i < o.samples; ++i) {
       const double x = b.x[i] / L;
       for (int r = 0; r < 4; ++r) {
-        m.w[r][i] = eval(poly.w, x, r, L);
-        m.v[r][i] = eval(poly.v, x, r, L);
+        m.w[r][i] = fw.derivative(x, r) / std::pow(L, r);
+        m.v[r][i] = fv.derivative(x, r) / std::pow(L, r);
       }
-      for (int r = 0; r < 2; ++r) m.phi[r][i] = eval(poly.phi, x, r, L);
+      for (int r = 0; r < 2; ++r) m.phi[r][i] = fp.derivative(x, r) / std::pow(L, r);
     }
     // Scale: the dominant field peaks at +1.
     const std::vector<double>& dom = m.kind == ModeKind::Lag ? m.v[0] : m.kind == ModeKind::Torsion ? m.phi[0] : m.w[0];

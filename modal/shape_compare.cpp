@@ -151,32 +151,6 @@ StationShape midchord_stations(const fem::Model& model, const ModalResult& resul
   return out;
 }
 
-double PolyFit::operator()(double x) const {
-  const double s = 2 * (x - x0) / (x1 - x0) - 1;
-  double r = 0;
-  for (size_t k = coef.size(); k-- > 0;) r = r * s + coef[k];
-  return r;
-}
-
-PolyFit polyfit(const std::vector<double>& x, const std::vector<double>& y, int order) {
-  if (x.size() != y.size() || int(x.size()) < order + 1)
-    throw std::invalid_argument("polyfit: need at least order + 1 points");
-  PolyFit f;
-  f.x0 = *std::min_element(x.begin(), x.end());
-  f.x1 = *std::max_element(x.begin(), x.end());
-  Eigen::MatrixXd V(x.size(), order + 1);
-  Eigen::VectorXd b(x.size());
-  for (size_t i = 0; i < x.size(); ++i) {
-    const double s = 2 * (x[i] - f.x0) / (f.x1 - f.x0) - 1;
-    double p = 1;
-    for (int k = 0; k <= order; ++k, p *= s) V(i, k) = p;
-    b(i) = y[i];
-  }
-  const Eigen::VectorXd c = V.householderQr().solve(b);
-  f.coef.assign(c.data(), c.data() + c.size());
-  return f;
-}
-
 BeamMode beam_mode_for(const std::string& label, const BeamReference& ref) {
   if (label.size() < 2) throw std::invalid_argument("beam_mode_for: label '" + label + "'");
   const int n = std::stoi(label);
@@ -208,7 +182,7 @@ ModeComparison compare_with_beam(const std::string& label, const std::vector<dou
     if (std::abs(b) > std::abs(bpeak)) bpeak = b;
   }
   // The FE maximum is taken from its fit on the fine grid: the stations need not hit the antinode.
-  const PolyFit raw = polyfit(x, fe, order);
+  const LegendreFit raw = fit_legendre(x, fe, order);
   double fpeak = 0, dot = 0;
   for (int i = 0; i < n; ++i) fpeak = std::max(fpeak, std::abs(raw(L * i / (n - 1))));
   for (size_t i = 0; i < x.size(); ++i) dot += fe[i] * beam.evaluate(x[i])[0] / bpeak;

@@ -23,6 +23,7 @@
 #include "modal/beam_theory.hpp"
 #include "modal/modal_analysis.hpp"
 #include "modal/mode_labels.hpp"
+#include "modal/polynomial_fit.hpp"
 
 namespace halewing::modal {
 
@@ -67,21 +68,13 @@ struct StationShape {
 };
 StationShape midchord_stations(const fem::Model& model, const ModalResult& result, int mode, int stations = 18);
 
-// Least-squares polynomial in s = 2 (x - x0)/(x1 - x0) - 1 (Householder QR).
-struct PolyFit {
-  double x0 = 0, x1 = 1;
-  std::vector<double> coef;  // ascending powers of s
-  double operator()(double x) const;
-};
-PolyFit polyfit(const std::vector<double>& x, const std::vector<double>& y, int order);
-
 struct ModeComparison {
   std::string label;                 // "2B", "1C", "1T"
   char component = 'w';              // 'w' flap, 'v' lag, 'p' twist
   double fe_frequency_hz = 0;
   double beam_frequency_hz = 0;      // with the given stiffness; 0 when not computed
   std::vector<double> x, fe;         // stations and FE values, normalised
-  PolyFit fit;
+  LegendreFit fit;                   // Legendre coefficients on [min x, max x], normalised like fe
   std::vector<double> grid, fit_values, beam_values;  // 201 points over [0, L]
   double max_difference_percent = 0;
   double mass_ratio = 0, inertia_ratio = 0;  // the beam mode's tip ratios (mu, j) or (r)

@@ -70,9 +70,9 @@ TEST(ShapeCompare, PolynomialFitIsExactForPolynomials) {
     x.push_back(kL * k / 17);
     y.push_back(p(x.back() / kL));
   }
-  const auto fit = modal::polyfit(x, y, 10);
+  const auto fit = modal::fit_legendre(x, y, 10);
   for (double t = 0; t <= 1.0; t += 0.01) EXPECT_NEAR(fit(t * kL), p(t), 1e-9);
-  EXPECT_THROW(modal::polyfit({0, 1}, {0, 1}, 10), std::invalid_argument);
+  EXPECT_THROW(modal::fit_legendre({0, 1}, {0, 1}, 10), std::invalid_argument);
 }
 
 // Beam modes sampled at 18 stations and compared with themselves: only the fit's truncation is
