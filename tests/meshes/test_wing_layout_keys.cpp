@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -186,8 +188,18 @@ TEST(WingLayoutKeys, ReleasingConstraintsLowersEveryFrequency) {
   p.corner_points = 0;
   p.balsa_bond = BalsaBond::Perfect;
   const auto block = freqs(p);
+  const fem::Model block_model = meshes::build_wing_model(p);
   p.balsa_segments = meshes::BalsaSegments::Bays;
   const auto bays = freqs(p);
+  // The premise: the same elements on the same node positions, the cut's copies aside (on this mesh the
+  // station x_k is a node plane without the break too: 2 layers between the symmetric notches).
+  const fem::Model bays_model = meshes::build_wing_model(p);
+  ASSERT_EQ(bays_model.mesh.elements.size(), block_model.mesh.elements.size());
+  std::set<std::array<long, 3>> at_block, at_bays;
+  for (const auto* m : {&block_model, &bays_model})
+    for (const auto& X : m->mesh.nodes)
+      (m == &block_model ? at_block : at_bays).insert({std::lround(X.x() * 1e8), std::lround(X.y() * 1e8), std::lround(X.z() * 1e8)});
+  EXPECT_EQ(at_block, at_bays);
   ASSERT_EQ(edges.size(), 6u);
   ASSERT_EQ(points.size(), 6u);
   double largest_points = 0, largest_bays = 0;
