@@ -140,7 +140,11 @@ int run_command(const std::function<int()>& body) {
     if (g_agreed) throw;  // agreed inside a phase: the other ranks have left already
     error = std::current_exception();
   }
-  agree(error);
+  try {
+    agree(error);
+  } catch (const QuietExit& q) {
+    return q.code;
+  }
   return code;
 }
 
