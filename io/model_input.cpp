@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 
+#include "io/material_input.hpp"
 #include "io/orthotropic_keys.hpp"
 #include "io/toml_util.hpp"
 #include "meshes/gmsh_io.hpp"
@@ -17,12 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string number_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
 fem::Material read_material(const toml::table& t, const std::string& file) {
   check_keys(t, file, "[material]",
              {"name", "E", "nu", "rho", "E_x", "E_y", "E_z", "nu_xy", "nu_xz", "nu_yz", "G_xy", "G_xz", "G_yz"});
@@ -31,13 +26,6 @@ fem::Material read_material(const toml::table& t, const std::string& file) {
   m.rho = require_number(t, file, "[[material]]", "rho");
   bool ortho = false;
   for (const auto& k : kOrthotropicKeys) ortho = ortho || t.get(k.key);
-  // Beyond any engineering material: almost always a unit slip (E is in Pa, rho in kg/m^3).
-  auto check_modulus = [&](const char* key, double v) {
-    if (!(v > 0)) throw InputError(where(file, *t.get(key)), "material '" + m.name + "': " + key + " must be positive");
-    if (v > 1e13)
-      throw InputError(where(file, *t.get(key)), "material '" + m.name + "': " + key + " = " + number_text(v) +
-                                                     " Pa is beyond any material (at most 1e13 Pa); moduli are in Pa");
-  };
   if (ortho) {
     // Orthotropic, axes along x, y, z: all nine engineering constants, no E / nu.
     for (const char* k : {"E", "nu"})
@@ -47,22 +35,19 @@ fem::Material read_material(const toml::table& t, const std::string& file) {
     fem::Orthotropic o;
     for (const auto& k : kOrthotropicKeys) {
       o.*k.member = require_number(t, file, "[[material]] (orthotropic)", k.key);
-      if (!k.poisson()) check_modulus(k.key, o.*k.member);
+      if (k.poisson()) continue;
+      if (!(o.*k.member > 0))
+        throw InputError(where(file, *t.get(k.key)), "material '" + m.name + "': " + k.key + " must be positive");
+      check_modulus_units(m.name, k.key, o.*k.member, t, file);
     }
-    if (const std::string why = fem::orthotropic_problem(o); !why.empty())
-      throw InputError(where(file, t), "material '" + m.name + "': " + why);
-    m = fem::make_orthotropic(m.name, o, m.rho);
+    const std::string name = m.name;
+    const double rho = m.rho;
+    m = fem::make_orthotropic(name, o, rho);
   } else {
     m.E = require_number(t, file, "[[material]]", "E");
     m.nu = require_number(t, file, "[[material]]", "nu");
-    check_modulus("E", m.E);
-    if (!(m.nu > -1.0 && m.nu < 0.5))
-      throw InputError(where(file, *t.get("nu")), "material '" + m.name + "': nu must lie in (-1, 0.5)");
   }
-  if (!(m.rho > 0)) throw InputError(where(file, *t.get("rho")), "material '" + m.name + "': rho must be positive");
-  if (m.rho > 1e5)
-    throw InputError(where(file, *t.get("rho")), "material '" + m.name + "': rho = " + number_text(m.rho) +
-                                                     " kg/m^3 is beyond any material (at most 1e5); rho is in kg/m^3");
+  check_material(m, t, file);
   return m;
 }
 

@@ -1,5 +1,6 @@
 #include "io/wing_hook.hpp"
 
+#include "io/material_input.hpp"
 #include "io/toml_util.hpp"
 #include "io/wing_input.hpp"
 #include "meshes/wing_builder.hpp"
@@ -23,9 +24,7 @@ void apply_material_overrides(const toml::table& root, const std::string& file, 
     m->E = get_number(*t, file, "E", m->E);
     m->nu = get_number(*t, file, "nu", m->nu);
     m->rho = get_number(*t, file, "rho", m->rho);
-    if (!(m->E > 0)) throw InputError(where(file, *t), "material '" + name + "': E must be positive");
-    if (!(m->nu > -1.0 && m->nu < 0.5)) throw InputError(where(file, *t), "material '" + name + "': nu must lie in (-1, 0.5)");
-    if (!(m->rho > 0)) throw InputError(where(file, *t), "material '" + name + "': rho must be positive");
+    check_material(*m, *t, file);
   }
 }
 }  // namespace
