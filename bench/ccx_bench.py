@@ -22,6 +22,7 @@ import json
 import math
 import os
 import re
+import shutil
 import statistics
 import subprocess
 import sys
@@ -41,6 +42,7 @@ CASES = {
         "S": {"nx": 100, "ny": 4, "nz": 1},   # ~10k DOFs
         "M": {"nx": 300, "ny": 8, "nz": 2},   # ~87k
         "L": {"nx": 600, "ny": 12, "nz": 3},  # ~344k
+        "I": {"nx": 600, "ny": 14, "nz": 2},  # 291,600: the strip of issue #20
     }),
 }
 
@@ -284,7 +286,13 @@ def run_case(args, case, size, work):
         geo, dim, sizes = CASES[case]
         msh = os.path.join(d, name + ".msh")
         if not os.path.exists(msh):
-            cmd = ["gmsh", os.path.join(HERE, geo), f"-{dim}", "-order", "2", "-format", "msh41", "-o", msh]
+            if shutil.which("gmsh"):
+                cmd = ["gmsh", os.path.join(HERE, geo), f"-{dim}", "-order", "2", "-format", "msh41", "-o", msh]
+            else:  # only the Gmsh SDK: bench/geo2msh.cpp, built once into the work directory
+                tool = os.path.join(work, "geo2msh")
+                if not os.path.exists(tool):
+                    subprocess.run(["g++", "-O1", "-o", tool, os.path.join(HERE, "geo2msh.cpp"), "-lgmsh"], check=True)
+                cmd = [tool, os.path.join(HERE, geo), str(dim), "2", msh]
             for k, v in sizes[size].items():
                 cmd += ["-setnumber", k, str(v)]
             subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -296,10 +304,11 @@ def run_case(args, case, size, work):
     subprocess.run([args.bin, "convert", toml, "--to", "calculix", "--modes", "10", "--out", inp], check=True,
                    stdout=subprocess.DEVNULL)
     hw, hm, cw, cm, stages, fw, fm, fstages, loads = [], [], [], [], [], [], [], [], []
+    bw, bm, bstages, fb = [], [], [], None
     fh = fc = ff = None
 
-    def halewing_run(model, out):
-        w, m, _ = timed([args.bin, "modes", model, "--modes", "10", "--out", os.path.join(d, out)], d,
+    def halewing_run(model, out, binary=None):
+        w, m, _ = timed([binary or args.bin, "modes", model, "--modes", "10", "--out", os.path.join(d, out)], d,
                         args.threads, os.path.join(d, out + ".log"))
         j = json.load(open(os.path.join(d, out, "modes.json")))
         st = dict(j.get("timing_s", {}))
@@ -318,6 +327,12 @@ def run_case(args, case, size, work):
         cw.append(w)
         cm.append(m)
         fc = ccx_frequencies(os.path.join(d, "job.dat"))
+        if args.bin_before:  # the previous build in the same loop: before/after under the same load
+            loads.append(os.getloadavg()[0])
+            w, m, fb, st = halewing_run(toml, "hw_before", args.bin_before)
+            bw.append(w)
+            bm.append(m)
+            bstages.append(st)
         if full_toml and r < full_repeat:
             loads.append(os.getloadavg()[0])
             w, m, ff, st = halewing_run(full_toml, "hw_full")
@@ -333,6 +348,10 @@ def run_case(args, case, size, work):
                halewing_s=med(hw), ccx_s=med(cw), ratio=med(hw) / med(cw), halewing_mb=med(hm), ccx_mb=med(cm),
                max_diff_pct=diff, f_halewing=fh[:n], f_ccx=fc[:n], halewing_runs=hw, ccx_runs=cw, stages=stage,
                halewing_mb_runs=hm, ccx_mb_runs=cm, load_1min=loads, runs=len(hw))
+    if bw:
+        row.update(before_s=med(bw), before_mb=med(bm), ratio_before=med(bw) / med(cw), before_runs=bw,
+                   before_mb_runs=bm, before_stages={k: med([s.get(k, 0.0) for s in bstages]) for k in bstages[0]},
+                   f_before=fb[:n], max_rel_diff_vs_before=max(abs(fh[k] - fb[k]) / fb[k] for k in range(n)))
     if fw:
         row.update(halewing_full_s=med(fw), halewing_full_mb=med(fm), ratio_full=med(fw) / med(cw),
                    halewing_full_runs=fw, full_stages={k: med([s.get(k, 0.0) for s in fstages]) for k in fstages[0]},
@@ -342,6 +361,11 @@ def run_case(args, case, size, work):
     print(f"{case:6s} {size}  {row['dofs']:8d} DOFs  halewing {row['halewing_s']:7.2f} s {row['halewing_mb']:7.0f} MB"
           f"   ccx {row['ccx_s']:7.2f} s {row['ccx_mb']:7.0f} MB   ratio {row['ratio']:.2f}   max df {diff:.3f} %"
           f"   load {min(loads):.1f}-{max(loads):.1f}", flush=True)
+    if bw:
+        print(f"{'':9s} before {row['before_s']:7.2f} s {row['before_mb']:7.0f} MB   ratio {row['ratio_before']:.2f}"
+              f"   max rel df new vs before {row['max_rel_diff_vs_before']:.2e}", flush=True)
+        print(f"{'':9s} before stages (median s): " + ", ".join(f"{k} {v:.2f}" for k, v in row["before_stages"].items()),
+              flush=True)
     if fw:
         print(f"{'':9s} halewing+mesh {row['halewing_full_s']:7.2f} s {row['halewing_full_mb']:7.0f} MB"
               f"   ratio {row['ratio_full']:.2f}   [wing] vs .msh max df {row['full_vs_msh_max_diff_pct']:.2e} %",
@@ -360,6 +384,8 @@ def main():
     ap.add_argument("--sizes", default="S,M,L")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--bin-before", default=None,
+                    help="a second halewing (the build before a change), run in the same loop as --bin")
     ap.add_argument("--work", default="/tmp/halewing-bench")
     ap.add_argument("--wing", action="append", default=[], help="SIZE=MODEL.toml for the wing case")
     ap.add_argument("--wing-full-repeat", type=int, default=None,
@@ -367,6 +393,8 @@ def main():
     ap.add_argument("--json", default=None, help="write the rows here (after each size)")
     args = ap.parse_args()
     args.bin, args.work = os.path.abspath(args.bin), os.path.abspath(args.work)
+    if args.bin_before:
+        args.bin_before = os.path.abspath(args.bin_before)
     args.wing_toml = dict(w.split("=", 1) for w in args.wing)
     args.rows_so_far = []
     os.makedirs(args.work, exist_ok=True)

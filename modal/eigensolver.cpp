@@ -1,6 +1,7 @@
 #include "modal/eigensolver.hpp"
 
 #include <cholmod.h>
+#include <omp.h>
 
 #include <limits>
 #include <Eigen/Dense>
@@ -13,15 +14,45 @@
 #include <string>
 #include <cmath>
 #include <functional>
+#include <mutex>
 #include <numbers>
 #include <numeric>
+#include <random>
+#include <vector>
 
 #include "fem/errors.hpp"
 
 namespace halewing::modal {
+
+struct SymbolicReuse::Impl {
+  std::mutex mutex;
+  cholmod_common c;
+  cholmod_factor* L = nullptr;  // symbolic (cholmod_analyze), never factorized
+  std::vector<int> p, i;        // the pattern it was made for
+  Ordering ordering = Ordering::Metis;
+  double lnz = 0, fl = 0;       // cholmod_analyze's statistics
+  long analyses = 0, reuses = 0;
+  Impl() { cholmod_start(&c); }
+  ~Impl() {
+    if (L) cholmod_free_factor(&L, &c);
+    cholmod_finish(&c);
+  }
+};
+SymbolicReuse::SymbolicReuse() : impl_(std::make_unique<Impl>()) {}
+SymbolicReuse::~SymbolicReuse() = default;
+long SymbolicReuse::analyses() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->analyses;
+}
+long SymbolicReuse::reuses() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->reuses;
+}
+
 namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;
+using Mat = Eigen::MatrixXd;
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -36,7 +67,8 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 class CholmodShiftInvert {
  public:
   using Scalar = double;
-  CholmodShiftInvert(const SpMat& K, const SpMat& M, Ordering ordering) : K_(K), M_(M) {
+  CholmodShiftInvert(const SpMat& K, const SpMat& M, Ordering ordering, SymbolicReuse* reuse = nullptr)
+      : K_(K), M_(M), ordering_(ordering), reuse_(reuse) {
     cholmod_start(&c_);
     c_.supernodal = CHOLMOD_SUPERNODAL;
     c_.final_ll = 1;
@@ -62,6 +94,7 @@ class CholmodShiftInvert {
   Eigen::Index rows() const { return K_.rows(); }
   Eigen::Index cols() const { return K_.cols(); }
   void set_shift(double sigma) {
+    if (L_ && sigma == factored_sigma_) return;  // factorized for this shift already
     const auto t0 = Clock::now();
     if (!K_.isCompressed() || !M_.isCompressed()) throw SolverError("internal: uncompressed sparse matrices");
     const Eigen::Index n = K_.rows(), nnz = K_.nonZeros();
@@ -96,7 +129,40 @@ class CholmodShiftInvert {
       A.x = general.valuePtr();
     }
     if (L_) cholmod_free_factor(&L_, &c_);
-    L_ = cholmod_analyze(&A, &c_);
+    const int* ap = static_cast<const int*>(A.p);
+    const int* ai = static_cast<const int*>(A.i);
+    double lnz = 0, fl = 0;
+    if (reuse_) {  // the kept analysis of this pattern, if there is one
+      SymbolicReuse::Impl& k = reuse_->impl();
+      std::lock_guard<std::mutex> lock(k.mutex);
+      if (k.L && k.ordering == ordering_ && k.p.size() == size_t(n + 1) && k.i.size() == size_t(ap[n]) &&
+          std::equal(ap, ap + n + 1, k.p.begin()) && std::equal(ai, ai + ap[n], k.i.begin())) {
+        L_ = cholmod_copy_factor(k.L, &c_);
+        if (L_) {
+          reused_analysis = true;
+          ++k.reuses;
+          lnz = k.lnz;
+          fl = k.fl;
+        }
+      }
+    }
+    if (!L_) {
+      L_ = cholmod_analyze(&A, &c_);
+      lnz = c_.lnz;
+      fl = c_.fl;
+      if (reuse_ && L_) {
+        SymbolicReuse::Impl& k = reuse_->impl();
+        std::lock_guard<std::mutex> lock(k.mutex);
+        ++k.analyses;
+        if (k.L) cholmod_free_factor(&k.L, &k.c);
+        k.L = cholmod_copy_factor(L_, &k.c);
+        k.p.assign(ap, ap + n + 1);
+        k.i.assign(ai, ai + ap[n]);
+        k.ordering = ordering_;
+        k.lnz = lnz;
+        k.fl = fl;
+      }
+    }
     const double t_analyze = seconds_since(t0);
     const int ok = L_ ? cholmod_factorize(&A, L_, &c_) : 0;
     if (!ok || c_.status == CHOLMOD_NOT_POSDEF || c_.status < 0)
@@ -105,11 +171,13 @@ class CholmodShiftInvert {
           "mass, or a mechanism): check supports, ties and sections");
     factor_seconds = seconds_since(t0);
     ordering_seconds = t_analyze;
-    factor_nonzeros = c_.lnz;
-    factor_flops = c_.fl;
+    factor_nonzeros = lnz;
+    factor_flops = fl;
+    factored_sigma_ = sigma;
   }
   // Y = A^{-1} X for a column-major block of k vectors (X and Y may not alias).
   void solve_block(const double* x, double* y, int k) const {
+    const auto t0 = Clock::now();
     cholmod_dense B{};
     B.nrow = size_t(rows());
     B.ncol = size_t(k);
@@ -124,6 +192,8 @@ class CholmodShiftInvert {
     std::copy(static_cast<const double*>(X->x), static_cast<const double*>(X->x) + B.nzmax, y);
     cholmod_free_dense(&X, &c_);
     applications += k;
+    ++block_solves;
+    solve_seconds += seconds_since(t0);
   }
   // What Lanczos sees: scale (K - sigma M)^{-1}, with `scale` set so that its largest eigenvalue is
   // about 1 (see solve_lowest_modes); solve() below stays unscaled.
@@ -139,11 +209,16 @@ class CholmodShiftInvert {
     return Y;
   }
   double factor_seconds = 0.0, ordering_seconds = 0.0, factor_nonzeros = 0.0, factor_flops = 0.0;
-  mutable int applications = 0;
+  mutable int applications = 0, block_solves = 0;
+  mutable double solve_seconds = 0.0;  // inside cholmod_solve2
+  bool reused_analysis = false;
 
  private:
   const SpMat& K_;
   const SpMat& M_;
+  Ordering ordering_;
+  SymbolicReuse* reuse_;
+  double factored_sigma_ = 0.0;
   mutable cholmod_common c_;
   cholmod_factor* L_ = nullptr;
   mutable cholmod_dense* Y_ = nullptr;  // cholmod_solve2 workspace
@@ -178,6 +253,214 @@ class DeflatedShiftInvert {
   const Eigen::MatrixXd& MX_;
   mutable Eigen::VectorXd w_;
 };
+
+// --- Block Lanczos (EigenMethod::Block) ---------------------------------------------------------
+// C = (K - sigma M)^{-1} M is self-adjoint in the M inner product; its largest eigenvalues
+// nu = 1/(lambda - sigma) belong to the lowest lambda. The basis V (M-orthonormal) grows by blocks
+// W = C V_last, each one CHOLMOD solve with b right-hand sides, M-orthogonalised in full against
+// V (and against `locked` vectors: the completeness check's deflation). With the coefficients the
+// relation C V_a = V H_a holds for all but the newest block (V_a), so the Ritz pairs of H's leading
+// part and their residual norms ||C x - nu x||_M = ||H_(last, a) y|| come without further solves.
+// Thick restart (Wu & Simon 2000, blocked): the k best Ritz vectors and the newest block are kept,
+// with H = [Theta, B^T; B, .].
+
+// Y = A X for a symmetric A stored as its lower triangle (CSC) and a block X of b columns. Eigen's
+// selfadjointView product traverses A once per column of X; this one reads A once for the whole
+// block, on row-major copies of X and Y (each nonzero updates b contiguous entries), split over
+// the OpenMP threads by columns of A, the scattered upper-triangle part into per-thread buffers.
+Mat sym_lower_times(const SpMat& A, const Mat& X) {
+  using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const Eigen::Index n = A.cols();
+  const int b = int(X.cols());
+  if (b == 0) return Mat(n, 0);
+  const RowMat Xr = X;
+  RowMat Yr = RowMat::Zero(n, b);
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const double* val = A.valuePtr();
+  const int threads = n * b > 200000 ? std::max(1, omp_get_max_threads()) : 1;
+  // One thread: scatter into Yr itself. Several: each scatters into its own buffer (rows i > j can
+  // belong to another thread's columns) and gathers into Yr's rows of its own columns.
+  std::vector<RowMat> scatter(threads > 1 ? threads : 0);
+#pragma omp parallel num_threads(threads)
+  {
+    RowMat* mine = &Yr;
+    if (threads > 1) {
+      const int t = omp_get_thread_num();
+      scatter[t] = RowMat::Zero(n, b);
+      mine = &scatter[t];
+    }
+    std::vector<double> acc(b);
+#pragma omp for schedule(static)
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double* xj = Xr.data() + j * b;
+      std::fill(acc.begin(), acc.end(), 0.0);
+      for (int p = outer[j]; p < outer[j + 1]; ++p) {
+        const Eigen::Index i = inner[p];
+        const double v = val[p];
+        if (i == j) {
+          for (int q = 0; q < b; ++q) acc[q] += v * xj[q];
+        } else {
+          const double* xi = Xr.data() + i * b;
+          double* yi = mine->data() + i * b;
+          for (int q = 0; q < b; ++q) {
+            acc[q] += v * xi[q];
+            yi[q] += v * xj[q];
+          }
+        }
+      }
+      double* yj = (threads > 1 ? Yr.data() : mine->data()) + j * b;
+      for (int q = 0; q < b; ++q) yj[q] += acc[q];
+    }
+  }
+  for (const RowMat& s : scatter) Yr += s;
+  return Mat(Yr);
+}
+
+Mat mprod(const SpMat& M, const Mat& X) { return sym_lower_times(M, X); }
+
+// Columns uniform in [-1/2, 1/2], from a fixed seed (reproducible).
+Mat random_block(Eigen::Index n, int b, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  Mat X(n, b);
+  for (Eigen::Index q = 0; q < X.size(); ++q) X.data()[q] = u(rng);
+  return X;
+}
+
+// W -> [B, Q] coefficients: W = B Cb + Q R with Q M-orthonormal and M-orthogonal to B and to the
+// locked vectors L (components along L are dropped). Two passes of classical Gram-Schmidt, each
+// followed by an orthonormalisation of the block from the eigen decomposition of its Gram matrix. A
+// direction that vanishes (dependent columns, or W inside span B: an invariant subspace) is replaced
+// by a random direction, with a zero row in R. MQ = M Q on return.
+void orthonormalize(const SpMat& M, const Eigen::Ref<const Mat>& B, const Mat& L, const Mat& ML, Mat& W, Mat& MQ,
+                    Mat& Cb, Mat& R, std::mt19937& rng) {
+  const int b = int(W.cols());
+  const Eigen::Index m = B.cols();
+  Cb = Mat::Zero(m, b);
+  R = Mat::Identity(b, b);
+  Mat MW = mprod(M, W);
+  for (int pass = 0; pass < 2; ++pass) {
+    if (L.cols() > 0) {
+      const Mat c = L.transpose() * MW;
+      W.noalias() -= L * c;
+    }
+    if (m > 0) {
+      const Mat c = B.transpose() * MW;
+      W.noalias() -= B * c;
+      Cb.noalias() += c * R;
+    }
+    if (L.cols() > 0 || m > 0) MW = mprod(M, W);
+    const Mat G = 0.5 * (W.transpose() * MW + MW.transpose() * W);
+    Eigen::SelfAdjointEigenSolver<Mat> es(G);
+    const Eigen::VectorXd sv = es.eigenvalues().cwiseMax(0.0);
+    const double smax = sv.maxCoeff();
+    Mat U = es.eigenvectors();
+    Mat S = Mat::Zero(b, b), Sinv = Mat::Zero(b, b);
+    std::vector<int> lost;
+    for (int q = 0; q < b; ++q) {
+      // A column that kept less than 1e-10 of the block's largest norm is round-off: replace it.
+      if (smax > 0 && sv(q) > 1e-20 * smax) {
+        S(q, q) = std::sqrt(sv(q));
+        Sinv(q, q) = 1.0 / S(q, q);
+      } else {
+        lost.push_back(q);
+      }
+    }
+    W = W * (U * Sinv);
+    MW = MW * (U * Sinv);
+    R = (S * U.transpose()) * R;  // rows of lost directions are zero
+    for (int q : lost) {
+      Eigen::VectorXd z = random_block(W.rows(), 1, rng).col(0);
+      for (int again = 0; again < 2; ++again) {  // against L, B and the block's other columns
+        Eigen::VectorXd Mz = M.selfadjointView<Eigen::Lower>() * z;
+        if (L.cols() > 0) z -= L * (L.transpose() * Mz);
+        if (m > 0) z -= B * (B.transpose() * Mz);
+        for (int o = 0; o < b; ++o)
+          if (o != q && std::find(lost.begin(), lost.end(), o) == lost.end()) z -= W.col(o) * MW.col(o).dot(z);
+        Mz = M.selfadjointView<Eigen::Lower>() * z;
+        z /= std::sqrt(z.dot(Mz));
+      }
+      W.col(q) = z;
+      MW.col(q) = M.selfadjointView<Eigen::Lower>() * z;
+    }
+    // Pass 2 cleans the round-off of pass 1: W is now M-orthonormal up to that round-off.
+  }
+  MQ = std::move(MW);
+}
+
+struct BlockLanczosResult {
+  Eigen::VectorXd nu;  // descending (largest first): the lowest lambda first
+  Mat X;               // Ritz vectors, M-orthonormal
+  Mat CX;              // C X from the Krylov relation (not used for the eigenpairs)
+  int steps = 0;       // block steps (one block solve each)
+  int restarts = 0;
+  bool converged = false;
+};
+
+// The `want` largest eigenvalues of C on the M-complement of `locked` (n x l, M-orthonormal; ML = M L).
+// b = start.cols(); the basis holds at most `capacity` vectors; converged when every wanted Ritz pair
+// has ||C x - nu x||_M <= tol * nu.
+BlockLanczosResult block_lanczos(const CholmodShiftInvert& op, const SpMat& M, const Mat& locked, const Mat& Mlocked,
+                                 Mat start, int want, int capacity, double tol, int max_steps, std::mt19937& rng) {
+  const Eigen::Index n = op.rows();
+  const int b = int(start.cols());
+  capacity = std::max(capacity, want + 2 * b);
+  Mat V(n, capacity);
+  Mat H = Mat::Zero(capacity, capacity);
+  Mat MQ, Cb, R;
+  orthonormalize(M, V.leftCols(0), locked, Mlocked, start, MQ, Cb, R, rng);
+  V.leftCols(b) = start;
+  int m = b;       // basis size
+  int known = 0;   // columns of V whose images C v are expressed in H (all but the newest block)
+  BlockLanczosResult out;
+  Mat Vlast_M = MQ;  // M times the newest block
+  while (true) {
+    // Expand the newest block: W = C V_last = A^{-1} (M V_last).
+    Mat W = op.solve(Vlast_M);
+    ++out.steps;
+    orthonormalize(M, V.leftCols(m), locked, Mlocked, W, MQ, Cb, R, rng);
+    H.block(0, m - b, m, b) = Cb;
+    H.block(m, m - b, b, b) = R;
+    V.middleCols(m, b) = W;
+    Vlast_M = std::move(MQ);
+    known = m;
+    m += b;
+    // Rayleigh-Ritz on the known part (H symmetric in exact arithmetic: take its symmetric part).
+    const Mat Ha = 0.5 * (H.topLeftCorner(known, known) + H.topLeftCorner(known, known).transpose());
+    Eigen::SelfAdjointEigenSolver<Mat> es(Ha);
+    if (es.info() != Eigen::Success) throw SolverError("block Lanczos: Rayleigh-Ritz failed");
+    // Largest first.
+    const int w = std::min(want, known);
+    const Mat Y = es.eigenvectors().rightCols(w).rowwise().reverse();
+    const Eigen::VectorXd theta = es.eigenvalues().tail(w).reverse();
+    const Mat resid = H.block(known, 0, b, known) * Y;  // C x - nu x = V_new (this) for x = V_a y
+    bool ok = w == want;
+    for (int q = 0; q < w && ok; ++q) ok = resid.col(q).norm() <= tol * std::abs(theta(q));
+    if (ok || out.steps >= max_steps) {
+      out.converged = ok;
+      out.nu = theta;
+      out.X = V.leftCols(known) * Y;
+      out.CX = out.X * theta.asDiagonal() + V.middleCols(known, b) * resid;
+      return out;
+    }
+    if (m + b > capacity) {  // thick restart: the k best Ritz vectors and the newest block
+      const int k = std::min(known - b, std::max(want, capacity - 3 * b));
+      const Mat Yk = es.eigenvectors().rightCols(k).rowwise().reverse();
+      const Eigen::VectorXd tk = es.eigenvalues().tail(k).reverse();
+      const Mat Bk = H.block(known, 0, b, known) * Yk;
+      const Mat Xk = V.leftCols(known) * Yk;
+      const Mat Vnew = V.middleCols(known, b);
+      V.leftCols(k) = Xk;
+      V.middleCols(k, b) = Vnew;
+      H.setZero();
+      H.topLeftCorner(k, k) = tk.asDiagonal();
+      H.block(k, 0, b, k) = Bk;
+      H.block(0, k, k, b) = Bk.transpose();  // (not read: only the lower part of known columns is)
+      m = k + b;
+      ++out.restarts;
+    }
+  }
+}
 
 // r = K x - lambda M x accumulated in extended precision from the stored lower triangles. In double,
 // the rounding of K x alone is eps * ||K|| ||x||, which for thin shells (shear and membrane
@@ -230,9 +513,7 @@ void finish(const SpMat& K, const SpMat& M, double sigma, EigenResult& r,
     lam(k) = r.eigenvalues(order[k]);
     X.col(k) = r.vectors.col(order[k]);
   }
-  const auto Ks = K.selfadjointView<Eigen::Lower>();
-  const auto Ms = M.selfadjointView<Eigen::Lower>();
-  Eigen::MatrixXd MX = Ms * X;
+  Eigen::MatrixXd MX = sym_lower_times(M, X);
   for (int k = 0; k < n; ++k) {
     const double m = X.col(k).dot(MX.col(k));
     if (!(m > 0.0) || !std::isfinite(m)) throw SolverError("mode with non-positive generalized mass");
@@ -248,7 +529,7 @@ void finish(const SpMat& K, const SpMat& M, double sigma, EigenResult& r,
       MX.col(k) = -MX.col(k);
     }
   }
-  Eigen::MatrixXd KX = Ks * X;
+  Eigen::MatrixXd KX = sym_lower_times(K, X);
   r.residuals.resize(n);
   r.euclidean_residuals.resize(n);
   const Eigen::MatrixXd R = residuals_extended(K, M, X, lam);
@@ -259,12 +540,18 @@ void finish(const SpMat& K, const SpMat& M, double sigma, EigenResult& r,
     // x^T (K - sigma M) x = lambda - sigma for a mass-normalised x.
     r.residuals(k) = std::sqrt(std::abs(R.col(k).dot(Y.col(k))) / std::abs(lam(k) - sigma));
   }
-  const SpMat Kabs = K.cwiseAbs();
-  const Eigen::MatrixXd Xabs = X.cwiseAbs();
-  const Eigen::MatrixXd KXabs = Kabs.selfadjointView<Eigen::Lower>() * Xabs;
-  r.roundoff_levels.resize(n);
-  for (int k = 0; k < n; ++k)
-    r.roundoff_levels(k) = std::numeric_limits<double>::epsilon() * Xabs.col(k).dot(KXabs.col(k));
+  // eps |x|^T |K| |x| straight from K's stored lower triangle (no |K| copy next to the factor).
+  {
+    using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const RowMat Xabs = X.cwiseAbs();
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+    for (Eigen::Index j = 0; j < K.outerSize(); ++j)
+      for (SpMat::InnerIterator it(K, j); it; ++it) {
+        const double w = std::abs(it.value()) * (it.row() == j ? 1.0 : 2.0);
+        q += w * Xabs.row(it.row()).cwiseProduct(Xabs.row(j)).transpose();
+      }
+    r.roundoff_levels = std::numeric_limits<double>::epsilon() * q;
+  }
   r.orthogonality_error = (X.transpose() * MX - Eigen::MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff();
   r.eigenvalues = lam;
   r.vectors = std::move(X);
@@ -319,83 +606,125 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
   if (s.modes < 1) throw SolverError("at least one mode must be requested");
   if (s.modes > n) throw SolverError("more modes requested than free DOFs");
   if (n < s.dense_below || s.modes >= n - 1) return solve_dense(K, M, s.modes);
+  if (s.start_vector.size() != 0 && s.start_vector.size() != n)
+    throw std::invalid_argument("EigenSettings::start_vector has " + std::to_string(s.start_vector.size()) +
+                                " entries for " + std::to_string(n) + " DOFs");
 
-  CholmodShiftInvert op(K, M, s.ordering);
+  CholmodShiftInvert op(K, M, s.ordering, s.symbolic.get());
   Spectra::SparseSymMatProd<double, Eigen::Lower> bop(M);
   const int subspace = s.subspace;
   // Guard modes: Lanczos with nev equal to the request can return one partner of a repeated (or
   // very close) pair and the next mode instead of the other; asking for a few more and keeping the
   // lowest makes the requested set complete.
   const int nev = std::min(n - 2, s.modes + std::max(3, s.modes / 4));
-  const int ncv = std::min(n, std::max(subspace > 0 ? subspace : std::max(2 * nev + 1, 20), nev + 2));
+  int ncv = std::min(n, std::max(subspace > 0 ? subspace : std::max(2 * nev + 1, 20), nev + 2));
   EigenResult r;
-  // The solver's constructor calls set_shift, i.e. factorizes.
-  Spectra::SymGEigsShiftSolver<CholmodShiftInvert, decltype(bop), Spectra::GEigsMode::ShiftInvert> eigs(
-      op, bop, nev, ncv, s.sigma);
+  op.set_shift(s.sigma);
   r.factorization_seconds = op.factor_seconds;
   const auto t0 = Clock::now();
-  // Spectra counts a Ritz value nu = 1/(lambda - sigma) converged when its residual is below
-  // tolerance * max(|nu|, eps^(2/3)): an absolute floor of 3.7e-11 once |nu| is that small, i.e. for
-  // eigenvalues above ~1e10 rad^2/s^2 (16 kHz with the 1 Hz default shift, or a model in other
-  // time units), where the elastic modes then came out with residuals of 2e-5 to 3e-4. Lanczos runs
-  // on the operator scaled so that its largest eigenvalue is about 1; two steps of inverse iteration
-  // from a fixed vector estimate that eigenvalue (Rayleigh quotient, a lower bound).
-  double nu = 0;
-  {
-    Eigen::VectorXd x = Eigen::VectorXd::Ones(n);
-    for (int it = 0; it < 2; ++it) {
-      const Eigen::VectorXd Mx = M.selfadjointView<Eigen::Lower>() * x;
-      const Eigen::VectorXd y = op.solve(Mx);
-      nu = Mx.dot(y) / x.dot(Mx);
-      x = y / y.norm();
+  std::mt19937 rng(20261217);  // the block method's random vectors: fixed seed, reproducible
+  bool krylov_done = false;
+  std::string method_note = "Spectra";
+  if (s.method == EigenMethod::Block) {
+    // Block size: the wanted modes with their guards, so that every wanted mode converges with the
+    // gap to mode i + b (a factor 3-10 in lambda for beams and plates) and degenerate eigenspaces up
+    // to b members are in the start block's span. Basis: the block and `block_steps` more, at least
+    // room for nev kept Ritz vectors plus two blocks (the restart).
+    const int b = std::max(1, std::min(s.block_size > 0 ? s.block_size : nev, (n - 1) / 3));
+    const int capacity = std::min(n, std::max(b * (s.block_steps + 1), nev + 2 * b));
+    Mat start = random_block(n, b, rng);
+    if (s.start_vector.size() == n) {
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (s.start_vector(i) == 0.0) start.row(i).setZero();
+      start.col(0) = s.start_vector;
     }
-    if (std::isfinite(nu) && nu > 0) op.scale = 1.0 / nu;
+    ncv = capacity;
+    if (capacity >= nev + 2 * b) {
+      // Budget: 100 block steps (a converging model takes 4-12); then Spectra's path decides and
+      // reports (the dominating-shift diagnosis, the restart limit), so the failures read as before.
+      const BlockLanczosResult res = block_lanczos(op, M, Mat(), Mat(), start, nev, capacity, s.tolerance,
+                                                   std::min(s.max_iterations, 100), rng);
+      r.iterations = res.steps;
+      if (res.converged) {
+        r.vectors = res.X;
+        krylov_done = true;
+        method_note = "block b " + std::to_string(b);
+      } else {
+        method_note = "block b " + std::to_string(b) + " did not converge in " + std::to_string(res.steps) +
+                      " steps, then Spectra";
+      }
+    }
   }
-  // A shift far below the lowest eigenvalues squeezes every wanted nu into 1/|sigma| (|sigma| nu -> 1)
-  // and Lanczos cannot separate them: at shift_hz = 1e5 on a 20 x 2 strip they differ by ~3e-7 of
-  // their size, and the default 1000 restarts took 60 s on the S bench wing and would take tens of
-  // minutes on a large one. Models that converge need 1 to 5 restarts (every solve in the suite); so
-  // after 100 without convergence, a shift that dominates (|sigma| nu > 0.5) is reported at once.
-  // Free models also have |sigma| nu = 1 (rigid modes at lambda = 0) but converge in a few restarts.
-  const int first_budget = std::min(s.max_iterations, 100);
-  if (s.start_vector.size() == n)
-    eigs.init(s.start_vector.data());
-  else if (s.start_vector.size() != 0)
-    throw std::invalid_argument("EigenSettings::start_vector has " + std::to_string(s.start_vector.size()) +
-                                " entries for " + std::to_string(n) + " DOFs");
-  else
-    eigs.init();
-  int nconv = int(eigs.compute(Spectra::SortRule::LargestMagn, first_budget, s.tolerance));
-  const bool converged_first = eigs.info() == Spectra::CompInfo::Successful && nconv >= nev;
-  if (!converged_first && std::abs(s.sigma) * nu > 0.5) {
-    char buf[320];
-    std::snprintf(buf, sizeof buf,
-                  "Lanczos did not converge: %d of %d modes after %d restarts; the shift (sigma = %.3g, "
-                  "shift_hz = %.3g) dominates the lowest eigenvalues: choose shift_hz near or below the "
-                  "lowest frequency of interest",
-                  nconv, nev, int(eigs.num_iterations()), s.sigma, std::sqrt(std::abs(s.sigma)) / (2 * std::numbers::pi));
-    throw SolverError(buf);
+  std::unique_ptr<Spectra::SymGEigsShiftSolver<CholmodShiftInvert, decltype(bop), Spectra::GEigsMode::ShiftInvert>>
+      eigs;
+  if (!krylov_done) {
+    if (s.method == EigenMethod::Block) ncv = std::min(n, std::max(subspace > 0 ? subspace : std::max(2 * nev + 1, 20), nev + 2));
+    // The constructor calls set_shift, which keeps the factorization made above.
+    eigs = std::make_unique<
+        Spectra::SymGEigsShiftSolver<CholmodShiftInvert, decltype(bop), Spectra::GEigsMode::ShiftInvert>>(
+        op, bop, nev, ncv, s.sigma);
+    // Spectra counts a Ritz value nu = 1/(lambda - sigma) converged when its residual is below
+    // tolerance * max(|nu|, eps^(2/3)): an absolute floor of 3.7e-11 once |nu| is that small, i.e. for
+    // eigenvalues above ~1e10 rad^2/s^2 (16 kHz with the 1 Hz default shift, or a model in other
+    // time units), where the elastic modes then came out with residuals of 2e-5 to 3e-4. Lanczos runs
+    // on the operator scaled so that its largest eigenvalue is about 1; two steps of inverse iteration
+    // from a fixed vector estimate that eigenvalue (Rayleigh quotient, a lower bound).
+    double nu = 0;
+    {
+      Eigen::VectorXd x = Eigen::VectorXd::Ones(n);
+      for (int it = 0; it < 2; ++it) {
+        const Eigen::VectorXd Mx = M.selfadjointView<Eigen::Lower>() * x;
+        const Eigen::VectorXd y = op.solve(Mx);
+        nu = Mx.dot(y) / x.dot(Mx);
+        x = y / y.norm();
+      }
+      if (std::isfinite(nu) && nu > 0) op.scale = 1.0 / nu;
+    }
+    // A shift far below the lowest eigenvalues squeezes every wanted nu into 1/|sigma| (|sigma| nu -> 1)
+    // and Lanczos cannot separate them: at shift_hz = 1e5 on a 20 x 2 strip they differ by ~3e-7 of
+    // their size, and the default 1000 restarts took 60 s on the S bench wing and would take tens of
+    // minutes on a large one. Models that converge need 1 to 5 restarts (every solve in the suite); so
+    // after 100 without convergence, a shift that dominates (|sigma| nu > 0.5) is reported at once.
+    // Free models also have |sigma| nu = 1 (rigid modes at lambda = 0) but converge in a few restarts.
+    const int first_budget = std::min(s.max_iterations, 100);
+    if (s.start_vector.size() == n)
+      eigs->init(s.start_vector.data());
+    else
+      eigs->init();
+    int nconv = int(eigs->compute(Spectra::SortRule::LargestMagn, first_budget, s.tolerance));
+    const bool converged_first = eigs->info() == Spectra::CompInfo::Successful && nconv >= nev;
+    if (!converged_first && std::abs(s.sigma) * nu > 0.5) {
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "Lanczos did not converge: %d of %d modes after %d restarts; the shift (sigma = %.3g, "
+                    "shift_hz = %.3g) dominates the lowest eigenvalues: choose shift_hz near or below the "
+                    "lowest frequency of interest",
+                    nconv, nev, int(eigs->num_iterations()), s.sigma,
+                    std::sqrt(std::abs(s.sigma)) / (2 * std::numbers::pi));
+      throw SolverError(buf);
+    }
+    if (!converged_first && s.max_iterations > first_budget) {
+      eigs->init();
+      nconv = int(eigs->compute(Spectra::SortRule::LargestMagn, s.max_iterations, s.tolerance));
+    }
+    if (eigs->info() != Spectra::CompInfo::Successful || nconv < nev)
+      throw SolverError("Lanczos did not converge: " + std::to_string(nconv) + " of " + std::to_string(nev) +
+                        " modes after " + std::to_string(eigs->num_iterations()) + " restarts");
+    r.vectors = eigs->eigenvectors();
+    r.iterations = int(eigs->num_iterations());
   }
-  if (!converged_first && s.max_iterations > first_budget) {
-    eigs.init();
-    nconv = int(eigs.compute(Spectra::SortRule::LargestMagn, s.max_iterations, s.tolerance));
-  }
-  if (eigs.info() != Spectra::CompInfo::Successful || nconv < nev)
-    throw SolverError("Lanczos did not converge: " + std::to_string(nconv) + " of " + std::to_string(nev) +
-                      " modes after " + std::to_string(eigs.num_iterations()) + " restarts");
   // Lanczos converges the Ritz pairs of (K - sigma M)^{-1} M; in K x = lambda M x the residual of
   // such a vector is amplified by the stiffest modes (rotational DOFs of thin shells: ~1e-6). One
   // step of inverse iteration damps those components by (lambda - sigma)/(lambda_high - sigma),
   // then Rayleigh-Ritz on the refined block restores the eigenpairs (residuals ~1e-12).
-  r.vectors = eigs.eigenvectors();
   // Rayleigh-Ritz on the block after `passes` steps of inverse iteration; eigenvalues ascending.
   auto refine = [&](int passes) {
     for (int pass = 0; pass < passes; ++pass) {
       const Eigen::MatrixXd& X = r.vectors;
-      const Eigen::MatrixXd MX = M.selfadjointView<Eigen::Lower>() * X;
+      const Eigen::MatrixXd MX = sym_lower_times(M, X);
       const Eigen::MatrixXd Y = op.solve(MX);
-      const Eigen::MatrixXd Kp = Y.transpose() * (K.selfadjointView<Eigen::Lower>() * Y);
-      const Eigen::MatrixXd Mp = Y.transpose() * (M.selfadjointView<Eigen::Lower>() * Y);
+      const Eigen::MatrixXd Kp = Y.transpose() * sym_lower_times(K, Y);
+      const Eigen::MatrixXd Mp = Y.transpose() * sym_lower_times(M, Y);
       Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ritz(0.5 * (Kp + Kp.transpose()),
                                                                      0.5 * (Mp + Mp.transpose()));
       if (ritz.info() != Eigen::Success) throw SolverError("Rayleigh-Ritz refinement failed");
@@ -403,25 +732,42 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
       r.vectors = Y * ritz.eigenvectors();
     }
   };
+  // Rayleigh-Ritz on the current block without a solve (ascending), for refinement_steps = 0.
+  auto rayleigh_ritz = [&] {
+    const Eigen::MatrixXd& X = r.vectors;
+    const Eigen::MatrixXd Kp = X.transpose() * sym_lower_times(K, X);
+    const Eigen::MatrixXd Mp = X.transpose() * sym_lower_times(M, X);
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ritz(0.5 * (Kp + Kp.transpose()),
+                                                                   0.5 * (Mp + Mp.transpose()));
+    if (ritz.info() != Eigen::Success) throw SolverError("Rayleigh-Ritz failed");
+    r.eigenvalues = ritz.eigenvalues();
+    r.vectors = X * ritz.eigenvectors();
+  };
   refine(s.refinement_steps);
-  if (s.refinement_steps == 0) {  // Spectra returns descending eigenvalues: sort
-    // Spectra's lambda = sigma + 1/nu' of the scaled operator: lambda - sigma is scale times that.
-    Eigen::VectorXd lam = (s.sigma + op.scale * (eigs.eigenvalues().array() - s.sigma)).matrix();
-    std::vector<int> order(lam.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return lam(a) < lam(b); });
-    Eigen::MatrixXd X(r.vectors.rows(), lam.size());
-    r.eigenvalues.resize(lam.size());
-    for (int k = 0; k < int(order.size()); ++k) {
-      r.eigenvalues(k) = lam(order[k]);
-      X.col(k) = r.vectors.col(order[k]);
+  if (s.refinement_steps == 0) {
+    if (eigs) {  // Spectra returns descending eigenvalues: sort
+      // Spectra's lambda = sigma + 1/nu' of the scaled operator: lambda - sigma is scale times that.
+      Eigen::VectorXd lam = (s.sigma + op.scale * (eigs->eigenvalues().array() - s.sigma)).matrix();
+      std::vector<int> order(lam.size());
+      std::iota(order.begin(), order.end(), 0);
+      std::sort(order.begin(), order.end(), [&](int a, int b) { return lam(a) < lam(b); });
+      Eigen::MatrixXd X(r.vectors.rows(), lam.size());
+      r.eigenvalues.resize(lam.size());
+      for (int k = 0; k < int(order.size()); ++k) {
+        r.eigenvalues(k) = lam(order[k]);
+        X.col(k) = r.vectors.col(order[k]);
+      }
+      r.vectors = std::move(X);
+    } else {
+      rayleigh_ritz();
     }
-    r.vectors = std::move(X);
   }
   // Completeness: is an eigenvalue at or below the highest requested one missing from the block (the
   // second member of a degenerate pair, see DeflatedShiftInvert)? Lanczos on the deflated operator
   // finds the lowest eigenpairs outside the block; those inside the requested window join the block,
   // and one refinement pass restores the eigenpairs of the enlarged block. Repeated for triples.
+  // The block method runs the same check with its own block Lanczos on the deflated operator (the
+  // found modes locked, a fresh random start block of 4, the 2 largest wanted, tolerance 1e-8).
   const auto t_check = Clock::now();
   const int applications_before_check = op.applications;
   if (s.completeness_check) {
@@ -429,16 +775,29 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
       const int nb = int(r.vectors.cols());
       if (nb + 3 > n) break;
       const Eigen::MatrixXd X = r.vectors;
-      const Eigen::MatrixXd MX = M.selfadjointView<Eigen::Lower>() * X;
-      DeflatedShiftInvert dop(op, X, MX);
-      const int k = 2, kcv = std::min(n - nb, 20);
-      if (kcv <= k) break;
-      Spectra::SymGEigsShiftSolver<DeflatedShiftInvert, decltype(bop), Spectra::GEigsMode::ShiftInvert> check(
-          dop, bop, k, kcv, s.sigma);
-      check.init();
-      const int found = int(check.compute(Spectra::SortRule::LargestMagn, 100, 1e-8));
-      if (found < 1) break;
-      const Eigen::VectorXd lam = (s.sigma + op.scale * (check.eigenvalues().array() - s.sigma)).matrix();
+      const Eigen::MatrixXd MX = sym_lower_times(M, X);
+      Eigen::VectorXd lam;
+      Eigen::MatrixXd vec;
+      if (eigs) {
+        DeflatedShiftInvert dop(op, X, MX);
+        const int k = 2, kcv = std::min(n - nb, 20);
+        if (kcv <= k) break;
+        Spectra::SymGEigsShiftSolver<DeflatedShiftInvert, decltype(bop), Spectra::GEigsMode::ShiftInvert> check(
+            dop, bop, k, kcv, s.sigma);
+        check.init();
+        const int found = int(check.compute(Spectra::SortRule::LargestMagn, 100, 1e-8));
+        if (found < 1) break;
+        lam = (s.sigma + op.scale * (check.eigenvalues().array() - s.sigma)).matrix();
+        vec = check.eigenvectors();
+      } else {
+        const int bc = 4, want = 2, cap = std::min(n - nb, 6 * bc);
+        if (cap < want + 2 * bc) break;
+        const BlockLanczosResult c =
+            block_lanczos(op, M, X, MX, random_block(n, bc, rng), want, cap, 1e-8, 100, rng);
+        if (!c.converged) break;
+        lam = (s.sigma + 1.0 / c.nu.array()).matrix();
+        vec = c.X;
+      }
       const double last = r.eigenvalues(s.modes - 1);
       std::vector<int> inside;
       for (int q = 0; q < int(lam.size()); ++q)
@@ -446,7 +805,7 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
       if (inside.empty()) break;
       Eigen::MatrixXd Z(X.rows(), nb + int(inside.size()));
       Z.leftCols(nb) = X;
-      for (size_t q = 0; q < inside.size(); ++q) Z.col(nb + q) = check.eigenvectors().col(inside[q]);
+      for (size_t q = 0; q < inside.size(); ++q) Z.col(nb + q) = vec.col(inside[q]);
       r.vectors = std::move(Z);
       r.modes_recovered += int(inside.size());
       refine(1);
@@ -457,10 +816,10 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
   // Rayleigh-Ritz eigenvalues are ascending: keep the requested lowest modes, drop the guards.
   r.eigenvalues.conservativeResize(s.modes);
   r.vectors.conservativeResize(Eigen::NoChange, s.modes);
-  r.iterations = int(eigs.num_iterations());
   r.operator_applications = op.applications;
   const double lanczos_seconds = seconds_since(t0);
   finish(K, M, s.sigma, r, [&](const Eigen::MatrixXd& B) { return op.solve(B); });
+  r.block_solves = op.block_solves;
   r.eigensolve_seconds = seconds_since(t0);  // Lanczos, refinement and the residual check
   // Converged Ritz values are not necessarily eigenpairs of K x = lambda M x: with a shift far above
   // the spectrum every 1/(lambda - sigma) is close to -1/sigma and Lanczos "converges" on wrong
@@ -482,12 +841,15 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
     }
   if (s.profile)
     std::fprintf(stderr,
-                 "profile: n %d, nnz(K lower) %ld, nnz(L) %.0f, factor flops %.3g; ordering+symbolic %.3f s, "
-                 "numeric %.3f s; Lanczos ncv %d, %d restarts, %d solves in all; Lanczos+refinement %.3f s, "
-                 "eigensolve %.3f s; completeness check %.3f s, %d solves, %d modes recovered\n",
+                 "profile: n %d, nnz(K lower) %ld, nnz(L) %.0f, factor flops %.3g; ordering+symbolic %.3f s%s, "
+                 "numeric %.3f s; Krylov %s, basis %d, %d %s, %d solves in all (%d block solves, %.3f s); "
+                 "Lanczos+refinement %.3f s, eigensolve %.3f s; completeness check %.3f s, %d solves, %d modes "
+                 "recovered\n",
                  n, long(K.nonZeros()), op.factor_nonzeros, op.factor_flops, op.ordering_seconds,
-                 op.factor_seconds - op.ordering_seconds, ncv, r.iterations, op.applications, lanczos_seconds,
-                 r.eigensolve_seconds, check_seconds, check_applications, r.modes_recovered);
+                 op.reused_analysis ? " (analysis reused)" : "", op.factor_seconds - op.ordering_seconds,
+                 method_note.c_str(), ncv, r.iterations, eigs ? "restarts" : "block steps", op.applications,
+                 op.block_solves, op.solve_seconds, lanczos_seconds, r.eigensolve_seconds, check_seconds, check_applications,
+                 r.modes_recovered);
   return r;
 }
 

@@ -6,11 +6,42 @@
 // Both matrices hold only their lower triangle (as fem::assemble produces them).
 #include <cmath>
 #include <algorithm>
+#include <memory>
 #include <Eigen/Sparse>
 
 namespace halewing::modal {
 
 enum class Ordering { Metis, Amd, Nesdis, Best };  // Best: CHOLMOD tries AMD, then METIS if AMD fills poorly
+
+// Krylov method on (K - sigma M)^{-1} M.
+//  - Block: thick-restart block Lanczos written here (full M-reorthogonalisation, a block of b vectors
+//    per step, so every step is one CHOLMOD solve with b right-hand sides: level-3 BLAS on the
+//    supernodes, about the memory traffic of one single-vector solve). A random start block of b
+//    columns spans up to b directions of every eigenspace, and convergence of mode i is governed by
+//    the gap to mode i + b rather than i + 1. The default.
+//  - Spectra: Spectra's single-vector implicitly restarted Lanczos, one solve per step (the path
+//    before issue #20; kept for comparison and as the reference of the block method's tests).
+enum class EigenMethod { Block, Spectra };
+
+// The fill-reducing ordering and symbolic factorization of K - sigma M for one sparsity pattern, kept
+// between solves whose matrices differ only in values (a sweep over materials, thicknesses, point
+// masses or the shift): cholmod_analyze runs once, cholmod_factorize for every solve. The numeric
+// factor is the same as after a fresh analysis (same permutation, same supernodes). Thread-safe; a
+// solve with another pattern or ordering analyses anew and replaces the kept one.
+class SymbolicReuse {
+ public:
+  SymbolicReuse();
+  ~SymbolicReuse();
+  SymbolicReuse(const SymbolicReuse&) = delete;
+  SymbolicReuse& operator=(const SymbolicReuse&) = delete;
+  long analyses() const;  // cholmod_analyze calls made for solves given this object
+  long reuses() const;    // solves that took the kept analysis instead
+  struct Impl;
+  Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
 
 struct EigenSettings {
   int modes = 10;
@@ -29,9 +60,15 @@ struct EigenSettings {
   bool completeness_check = true;
   Ordering ordering = Ordering::Metis;  // fill-reducing ordering of K - sigma M (docs/performance.md)
   bool profile = false;                 // print the factorization / Lanczos breakdown on stderr
+  EigenMethod method = EigenMethod::Block;
+  int block_size = 0;                   // Block: vectors per block; 0 = automatic (modes + guards)
+  int block_steps = 4;                  // Block: block steps between restarts (basis (steps + 1) blocks)
+  std::shared_ptr<SymbolicReuse> symbolic;  // optional: analysis kept between solves (see SymbolicReuse)
   // Start vector of the first Lanczos run (length n), empty for Spectra's pseudo-random one. A warm
   // start from a neighbouring solve, or a test that makes an eigenvector invisible to Lanczos (a start
   // vector with no component along it, on a pencil whose solves keep that component exactly zero).
+  // Block: the start block is this vector and random columns that are zero wherever it is zero
+  // (so such a test hides the eigenvector from every start column, as from Spectra's one vector).
   Eigen::VectorXd start_vector;
 };
 
@@ -50,7 +87,8 @@ struct EigenResult {
   Eigen::VectorXd roundoff_levels;
   double orthogonality_error = 0.0;  // max |X^T M X - I|
   int iterations = 0;
-  int operator_applications = 0;  // solves with the factorization, the completeness check included
+  int operator_applications = 0;  // solves with the factorization (right-hand sides), the check included
+  int block_solves = 0;           // calls of the factorization's solve (a block of columns each)
   int modes_recovered = 0;        // eigenpairs the completeness check added (missed by Lanczos)
   double factorization_seconds = 0.0;
   double eigensolve_seconds = 0.0;
