@@ -38,10 +38,22 @@ inline RunResult run_halewing(const std::string& args, std::filesystem::path cap
   return r;
 }
 
+// The exit status alone, for runs whose output the test does not read.
+inline int halewing_status(const std::string& args, std::filesystem::path capture = {}) {
+  return run_halewing(args, std::move(capture)).status;
+}
+
 // A fresh (removed, not created) path under the temporary directory, unique to the process.
 inline std::filesystem::path scratch_path(const std::string& name) {
   const auto p = std::filesystem::temp_directory_path() / ("halewing-test-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(p);
+  return p;
+}
+
+// A fresh, empty directory under the temporary directory, unique to the process.
+inline std::filesystem::path scratch_dir(const std::string& name) {
+  auto p = scratch_path(name);
+  std::filesystem::create_directories(p);
   return p;
 }
 

@@ -9,40 +9,28 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tests/app/run_halewing.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
-const std::string bin = std::string(HALEWING_BINARY_DIR) + "/bin/halewing";
+using halewing::test::halewing_status;
 const std::string src = HALEWING_SOURCE_DIR;
 const std::string strip = src + "/examples/strip/strip.toml";
 
-int run(const std::string& args) { return WEXITSTATUS(std::system((bin + " " + args).c_str())); }
-
-fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("halewing_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
-std::string first_line(const fs::path& p) {
-  std::ifstream in(p);
-  std::string l;
-  std::getline(in, l);
-  return l;
-}
 }  // namespace
 
 TEST(CorrelateCommand, FeFrfsCorrelateWithTheirModel) {
-  const fs::path d = fresh_dir("corr_self");
-  ASSERT_EQ(run("frf " + strip +
+  const fs::path d = halewing::test::scratch_dir("corr_self");
+  ASSERT_EQ(halewing_status("frf " + strip +
                 " --input 0.4508,-0.00635,0/z --output 0.4508,-0.00635,0/z --output 0.4508,0.00635,0/z"
-                " --output 0.3006,0.00635,0/z --output 0.1503,-0.00635,0/z --out " + (d / "frf").string() + " > /dev/null 2>&1"),
+                " --output 0.3006,0.00635,0/z --output 0.1503,-0.00635,0/z --out " + (d / "frf").string()),
             0);
   write(d / "corr.toml", "model = \"" + strip + "\"\n[measured]\nfrf = \"frf/frf.uff\"\n");
-  ASSERT_EQ(run("correlate " + (d / "corr.toml").string() + " --out " + (d / "out").string() + " > /dev/null 2>&1"), 0);
+  ASSERT_EQ(halewing_status("correlate " + (d / "corr.toml").string() + " --out " + (d / "out").string()), 0);
   std::ifstream in(d / "out" / "correlation.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_EQ(j["schema_version"], 1);
@@ -67,11 +55,11 @@ TEST(CorrelateCommand, FeFrfsCorrelateWithTheirModel) {
 }
 
 TEST(CorrelateCommand, FrequenciesOnlyPairByLabel) {
-  const fs::path d = fresh_dir("corr_labels");
+  const fs::path d = halewing::test::scratch_dir("corr_labels");
   write(d / "m.toml", "[[mode]]\nfrequency_hz = 32.5\nlabel = \"2B\"\n[[mode]]\nfrequency_hz = 5.0\nlabel = \"1B\"\n"
                       "[[mode]]\nfrequency_hz = 70.0\nlabel = \"7T\"\n");
   write(d / "corr.toml", "model = \"" + strip + "\"\n[measured]\nmodes = \"m.toml\"\n");
-  ASSERT_EQ(run("correlate " + (d / "corr.toml").string() + " --out " + (d / "out").string() + " > /dev/null 2>&1"), 0);
+  ASSERT_EQ(halewing_status("correlate " + (d / "corr.toml").string() + " --out " + (d / "out").string()), 0);
   std::ifstream in(d / "out" / "correlation.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_FALSE(j.contains("estimated_modes"));
@@ -88,7 +76,7 @@ TEST(CorrelateCommand, FrequenciesOnlyPairByLabel) {
 
 // One CORR.toml per row; the error line must name the file and line of the mistake.
 TEST(CorrelateCommand, BadInputRowsExitTwoAndWriteNothing) {
-  const fs::path d = fresh_dir("corr_bad");
+  const fs::path d = halewing::test::scratch_dir("corr_bad");
   const std::string data = src + "/tests/app/data/uff/";
   struct Row {
     std::string name, corr, file;
@@ -107,13 +95,14 @@ TEST(CorrelateCommand, BadInputRowsExitTwoAndWriteNothing) {
   };
   for (const Row& r : rows) {
     write(d / "corr.toml", "model = \"" + strip + "\"\n" + r.corr);
-    const fs::path out = d / "out", err = d / "err.txt";
+    const fs::path out = d / "out";
     fs::remove_all(out);
-    EXPECT_EQ(run("correlate " + (d / "corr.toml").string() + " --out " + out.string() + " > /dev/null 2> " + err.string()), 2)
-        << r.name;
+    const auto res = halewing::test::run_halewing("correlate " + (d / "corr.toml").string() + " --out " + out.string());
+    EXPECT_EQ(res.status, 2) << r.name;
+    const std::string err = res.err.substr(0, res.err.find('\n'));
     const std::string file = r.file == "corr.toml" ? (d / "corr.toml").string() : r.file;
     const std::string want = "error: " + file + ":" + std::to_string(r.line) + ": ";
-    EXPECT_EQ(first_line(err).rfind(want, 0), 0u) << r.name << ": " << first_line(err) << "\n  want " << want;
+    EXPECT_EQ(err.rfind(want, 0), 0u) << r.name << ": " << err << "\n  want " << want;
     EXPECT_FALSE(fs::exists(out)) << r.name;
   }
 }

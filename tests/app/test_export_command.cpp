@@ -8,34 +8,29 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tests/app/run_halewing.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
-const std::string bin = std::string(HALEWING_BINARY_DIR) + "/bin/halewing";
+using halewing::test::halewing_status;
 const fs::path examples = fs::path(HALEWING_SOURCE_DIR) / "examples" / "export";
 
-int run(const std::string& args) { return WEXITSTATUS(std::system((bin + " " + args).c_str())); }
 
 nlohmann::json load(const fs::path& p) {
   std::ifstream in(p);
   return nlohmann::json::parse(in);
 }
 
-fs::path scratch() {
-  fs::path d = fs::temp_directory_path() / ("halewing_export_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 }  // namespace
 
 TEST(ExportCommand, SchemaShapesAndFlutterAgainstBeamModes) {
-  const fs::path dir = scratch();
+  const fs::path dir = halewing::test::scratch_dir("export");
   // The FE AERO file names its export file relative to itself: work on copies in the scratch dir.
   fs::copy_file(examples / "flutter_fe.toml", dir / "flutter_fe.toml");
   fs::copy_file(examples / "flutter_beam.toml", dir / "flutter_beam.toml");
-  ASSERT_EQ(run("export " + (examples / "strip_store.toml").string() + " --out " +
-                (dir / "strip_store_modes.json").string() + " > /dev/null 2>&1"),
+  ASSERT_EQ(halewing_status("export " + (examples / "strip_store.toml").string() + " --out " +
+                (dir / "strip_store_modes.json").string()),
             0);
   const auto j = load(dir / "strip_store_modes.json");
   EXPECT_EQ(j["schema"], "halewing-modal-export");
@@ -62,11 +57,11 @@ TEST(ExportCommand, SchemaShapesAndFlutterAgainstBeamModes) {
   EXPECT_LT(ratio, 1.51);
 
   // Flutter: FE-exported modes against uniform-beam modes with matched properties.
-  ASSERT_EQ(run("flutter " + (dir / "flutter_fe.toml").string() + " --out " + (dir / "fe").string() +
-                " > /dev/null 2>&1"),
+  ASSERT_EQ(halewing_status("flutter " + (dir / "flutter_fe.toml").string() + " --out " + (dir / "fe").string() +
+                ""),
             0);
-  ASSERT_EQ(run("flutter " + (dir / "flutter_beam.toml").string() + " --out " + (dir / "beam").string() +
-                " > /dev/null 2>&1"),
+  ASSERT_EQ(halewing_status("flutter " + (dir / "flutter_beam.toml").string() + " --out " + (dir / "beam").string() +
+                ""),
             0);
   const auto fe = load(dir / "fe" / "flutter.json");
   const auto beam = load(dir / "beam" / "flutter.json");
@@ -79,7 +74,7 @@ TEST(ExportCommand, SchemaShapesAndFlutterAgainstBeamModes) {
 }
 
 TEST(ExportCommand, WrongSchemaVersionIsRejected) {
-  const fs::path dir = scratch();
+  const fs::path dir = halewing::test::scratch_dir("export");
   {
     std::ofstream f(dir / "old.json");
     f << R"({"schema": "halewing-modal-export", "version": 99, "modes": []})";
@@ -90,12 +85,9 @@ TEST(ExportCommand, WrongSchemaVersionIsRejected) {
     std::ofstream f(dir / "aero.toml");
     f << aero;
   }
-  EXPECT_EQ(run("flutter " + (dir / "aero.toml").string() + " --out " + (dir / "o").string() + " 2> " +
-                (dir / "err").string()),
-            2);
-  std::ifstream e(dir / "err");
-  std::string line;
-  std::getline(e, line);
+  const auto res = halewing::test::run_halewing("flutter " + (dir / "aero.toml").string() + " --out " + (dir / "o").string());
+  EXPECT_EQ(res.status, 2);
+  const std::string line = res.err.substr(0, res.err.find('\n'));
   EXPECT_EQ(line.rfind("error: ", 0), 0u);
   EXPECT_NE(line.find("version 99"), std::string::npos) << line;
   EXPECT_FALSE(fs::exists(dir / "o"));

@@ -13,19 +13,14 @@
 #include "io/uff.hpp"
 #include "modal/modal_estimation.hpp"
 
+#include "tests/app/run_halewing.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
-const std::string bin = std::string(HALEWING_BINARY_DIR) + "/bin/halewing";
+using halewing::test::halewing_status;
 const std::string src = HALEWING_SOURCE_DIR;
 
-int run(const std::string& args) { return WEXITSTATUS(std::system((bin + " " + args).c_str())); }
-
-fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("halewing_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
 
 // Hammer at a tip corner; accelerometers (z) at both tip corners and at two inner points on
 // opposite edges, so that bending and torsion modes are all seen.
@@ -35,8 +30,8 @@ const std::string kDofs =
 }  // namespace
 
 TEST(FrfCommand, RoundTripThroughUffReturnsFeFrequencies) {
-  const fs::path out = fresh_dir("frf_roundtrip");
-  ASSERT_EQ(run("frf " + src + "/examples/strip/strip.toml" + kDofs + " --out " + out.string() + " > /dev/null 2>&1"), 0);
+  const fs::path out = halewing::test::scratch_path("frf_roundtrip");
+  ASSERT_EQ(halewing_status("frf " + src + "/examples/strip/strip.toml" + kDofs + " --out " + out.string()), 0);
   for (const char* f : {"frf.uff", "frf.csv", "frf.json", "frf.png", "frf.svg"}) EXPECT_TRUE(fs::exists(out / f)) << f;
   std::ifstream in(out / "frf.json");
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -77,14 +72,11 @@ TEST(FrfCommand, BadDofsExitTwoAndWriteNothing) {
                                   std::string(" --input 0.4508,0,0/q --output 0.4508,0,0/z"),  // no such direction
                                   std::string(" --input 999999/z --output 0.4508,0,0/z"),     // no such node
                                   std::string(" --input 0.4508,0/z --output 0.4508,0,0/z")}) {  // two coordinates
-    const fs::path out = fresh_dir("frf_bad");
-    const fs::path err = out.string() + ".err";
-    EXPECT_EQ(run("frf " + model + dofs + " --out " + out.string() + " > /dev/null 2> " + err.string()), 2) << dofs;
-    std::ifstream e(err);
-    std::string line;
-    std::getline(e, line);
+    const fs::path out = halewing::test::scratch_path("frf_bad");
+    const auto res = halewing::test::run_halewing("frf " + model + dofs + " --out " + out.string());
+    EXPECT_EQ(res.status, 2) << dofs;
+    const std::string line = res.err.substr(0, res.err.find('\n'));
     EXPECT_EQ(line.rfind("error: --input: ", 0), 0u) << line;
     EXPECT_FALSE(fs::exists(out)) << dofs;
-    fs::remove(err);
   }
 }

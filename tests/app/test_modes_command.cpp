@@ -19,16 +19,10 @@
 namespace fs = std::filesystem;
 
 namespace {
-const std::string bin = std::string(HALEWING_BINARY_DIR) + "/bin/halewing";
+using halewing::test::halewing_status;
 const std::string src = HALEWING_SOURCE_DIR;
 
-int run(const std::string& args) { return WEXITSTATUS(std::system((bin + " " + args).c_str())); }
 
-fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("halewing_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
 }  // namespace
 
 // Exit status 0 alone proves nothing: CLI11 answers `halewing NOSUCH --help` with the top-level
@@ -47,8 +41,8 @@ TEST(ModesCommand, VersionAndHelp) {
 }
 
 TEST(ModesCommand, StripExampleWritesContractOutputs) {
-  const fs::path out = fresh_dir("strip");
-  ASSERT_EQ(run("modes " + src + "/examples/strip/strip.toml --out " + out.string() + " > /dev/null 2>&1"), 0);
+  const fs::path out = halewing::test::scratch_path("strip");
+  ASSERT_EQ(halewing_status("modes " + src + "/examples/strip/strip.toml --out " + out.string()), 0);
   std::ifstream in(out / "modes.json");
   ASSERT_TRUE(in.good());
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -97,25 +91,23 @@ TEST(ModesCommand, StripExampleWritesContractOutputs) {
 }
 
 TEST(ModesCommand, MalformedTomlGivesLineAndNoOutput) {
-  const fs::path dir = fresh_dir("bad");
+  const fs::path dir = halewing::test::scratch_path("bad");
   fs::create_directories(dir);
   {
     std::ofstream f(dir / "bad.toml");
     f << "name = \"x\"\n[mesh]\nfile = \"" << src << "/examples/strip/strip.msh\"\nthis is not toml\n";
   }
   const fs::path out = dir / "out";
-  const std::string err = (dir / "err.txt").string();
-  EXPECT_EQ(run("modes " + (dir / "bad.toml").string() + " --out " + out.string() + " 2> " + err), 2);
-  std::ifstream e(err);
-  std::string line;
-  std::getline(e, line);
+  const auto res = halewing::test::run_halewing("modes " + (dir / "bad.toml").string() + " --out " + out.string());
+  EXPECT_EQ(res.status, 2);
+  const std::string line = res.err.substr(0, res.err.find('\n'));
   EXPECT_EQ(line.rfind("error: " + (dir / "bad.toml").string() + ":4:", 0), 0u) << line;
   EXPECT_FALSE(fs::exists(out));
   fs::remove_all(dir);
 }
 
 TEST(ModesCommand, BinaryMeshGivesTheSameModesAndADamagedOneIsRefused) {
-  const fs::path dir = fresh_dir("binary");
+  const fs::path dir = halewing::test::scratch_path("binary");
   fs::create_directories(dir);
   auto model = [&](const std::string& name, const std::string& mesh) {
     std::ifstream in(src + "/examples/strip/strip.toml");
@@ -126,15 +118,15 @@ TEST(ModesCommand, BinaryMeshGivesTheSameModesAndADamagedOneIsRefused) {
   };
   const std::string good = model("bin.toml", src + "/tests/meshes/data/strip_binary.msh");
   const std::string bad = model("bad.toml", src + "/fuzz/corpus/msh/crash-binary-gmsh-segv.msh");
-  ASSERT_EQ(run("modes " + good + " --out " + (dir / "a").string() + " > /dev/null 2>&1"), 0);
-  ASSERT_EQ(run("modes " + src + "/examples/strip/strip.toml --out " + (dir / "b").string() + " > /dev/null 2>&1"), 0);
+  ASSERT_EQ(halewing_status("modes " + good + " --out " + (dir / "a").string()), 0);
+  ASSERT_EQ(halewing_status("modes " + src + "/examples/strip/strip.toml --out " + (dir / "b").string()), 0);
   const auto ja = nlohmann::json::parse(std::ifstream(dir / "a" / "modes.json"));
   const auto jb = nlohmann::json::parse(std::ifstream(dir / "b" / "modes.json"));
   // Same mesh (coordinates equal to 1e-16); the OpenMP assembly sums element contributions in a
   // run-dependent order, which moves frequencies by ~1e-9 between any two runs: 1e-7 is the bound.
   for (size_t k = 0; k < jb["modes"].size(); ++k)
     EXPECT_NEAR(ja["modes"][k]["frequency_hz"].get<double>() / jb["modes"][k]["frequency_hz"].get<double>(), 1.0, 1e-7);
-  EXPECT_EQ(run("modes " + bad + " --out " + (dir / "c").string() + " > /dev/null 2>&1"), 2);
+  EXPECT_EQ(halewing_status("modes " + bad + " --out " + (dir / "c").string()), 2);
   EXPECT_FALSE(fs::exists(dir / "c"));
   fs::remove_all(dir);
 }
