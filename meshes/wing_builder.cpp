@@ -128,6 +128,16 @@ void add_interfaces(const WingParams& p, const Detachment& d, const std::string&
   };
   if (p.with_balsa) {
     std::vector<fem::ElementFace> faces = fem::slot_faces(mesh, fem::group_elements(mesh, "balsa"), hb, ht);
+    // A notch fill that reaches the root or the tip (contiguous notches) has its end faces in the slot
+    // box, but the spar ends there too: faces in the planes x = 0 and x = L are no interface.
+    std::erase_if(faces, [&](const fem::ElementFace& f) {
+      for (double xe : {0.0, p.span}) {
+        bool all = true;
+        for (int n : f.nodes) all &= std::abs(mesh.nodes[n].x() - xe) < 1e-9 * p.span;
+        if (all) return true;
+      }
+      return false;
+    });
     std::vector<fem::Element> wide, thin, all;
     for (const fem::ElementFace& f : faces) (fem::is_wide_face(mesh, f) ? wide : thin).push_back(fem::face_element(f));
     for (const fem::ElementFace& f : faces) all.push_back(fem::face_element(f));

@@ -31,7 +31,8 @@ Layout make_layout(const WingParams& p) {
       const int k_n = p.notches_per_bay;
       const double sub = bay / k_n, half = std::min(p.notch_length, sub) / 2;
       for (int j = 0; j < k_n; ++j) {
-        const double xc = x - bay + (j + 0.5) * sub;
+        // (k = 1 keeps the former expression, so the default layout is bit-identical)
+        const double xc = k_n == 1 ? x - bay / 2 : x - bay + (j + 0.5) * sub;
         lay.notches.emplace_back(xc - half, xc + half);
         br.push_back(xc - half);
         br.push_back(xc + half);
