@@ -37,7 +37,9 @@ char kind_suffix(const std::string& label) { return label.size() >= 2 ? label.ba
 
 }  // namespace
 
-FeWing build_fe_wing(const fem::Model& model, const FeWingOptions& o) {
+namespace {
+// Both entry points: `solved` null -> the FE solve here.
+FeWing build(const fem::Model& model, const FeWingOptions& o, const modal::ModalResult* solved) {
   FeWing out;
   out.beam = modal::equivalent_beam(model, o.beam);
   const modal::EquivalentBeam& b = out.beam;
@@ -54,7 +56,9 @@ FeWing build_fe_wing(const fem::Model& model, const FeWingOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const int asked = o.flap + o.lag + o.torsion;
   const int want = o.fe_modes > 0 ? o.fe_modes : std::max(model.solver.modes, 3 * asked);
-  const modal::ModalResult r = modal::run_modal(model, want);
+  modal::ModalResult own;
+  if (!solved) own = modal::run_modal(model, want);
+  const modal::ModalResult& r = solved ? *solved : own;
   out.fe_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   auto ids = modal::identify_modes(model.mesh, r);
   for (size_t i = 0; i < ids.size(); ++i) {
@@ -121,6 +125,13 @@ FeWing build_fe_wing(const fem::Model& model, const FeWingOptions& o) {
   w.store.inertia_lag = b.store.inertia_lag;
   w.store.inertia_torsion = b.store.inertia_torsion;
   return out;
+}
+}  // namespace
+
+FeWing build_fe_wing(const fem::Model& model, const FeWingOptions& o) { return build(model, o, nullptr); }
+
+FeWing build_fe_wing(const fem::Model& model, const FeWingOptions& o, const modal::ModalResult& solved) {
+  return build(model, o, &solved);
 }
 
 }  // namespace halewing::aeroelastic

@@ -56,4 +56,9 @@ struct FeWing {
 // modes of a kind among the computed FE modes than asked for (at options.modes_where).
 FeWing build_fe_wing(const fem::Model& model, const FeWingOptions& options);
 
+// The same from modes already solved for `model` (modal::run_modal(model, n), n at least the modes
+// the selection needs): no FE solve here (fe_seconds = 0). Used by inverse design, which has solved
+// the model for its frequency targets.
+FeWing build_fe_wing(const fem::Model& model, const FeWingOptions& options, const modal::ModalResult& solved);
+
 }  // namespace halewing::aeroelastic

@@ -1,7 +1,11 @@
-// halewing design MODEL.toml --target LABEL=HZ [...] --param KEY=LO:HI [...] [--out DIR]: inverse design.
-// Checks every input, hands calibration::design the evaluator of model updating (MODEL.toml with the
-// parameters as dotted-key overrides, io::read_model) and writes design.json, designed.toml and
-// report.html (docs/design.md).
+// halewing design MODEL.toml --target LABEL=HZ [--target flutter=M_S] [...] --param KEY=LO:HI [...]
+// [--aero AERO.toml] [--out DIR]: inverse design. Checks every input, hands calibration::design the
+// evaluator of model updating (MODEL.toml with the parameters as dotted-key overrides, io::read_model)
+// and, with a flutter target, a flutter function (the AERO.toml's aerodynamics on the design point's
+// model and modes: io::read_fe_structure, build_beam_wing, analyse_flutter; dU/df_j with the shapes
+// frozen by re-solving the flutter problem with one modal frequency moved); writes design.json,
+// designed.toml, report.html and, with --aero, designed_aero.toml (docs/design.md).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -11,22 +15,25 @@
 #include <set>
 #include <sstream>
 
+#include "aeroelastic/onera.hpp"
 #include "app/command.hpp"
 #include "calibration/design.hpp"
+#include "io/aero_input.hpp"
 #include "io/atomic_file.hpp"
 #include "io/design_output.hpp"
 #include "io/model_input.hpp"
 #include "io/model_rewrite.hpp"
 #include "io/param_range.hpp"
 #include "io/toml_util.hpp"
+#include "io/value_list.hpp"
 
 namespace {
 using namespace halewing;
 namespace fs = std::filesystem;
 
 struct DesignArgs {
-  std::string model, out, max_mass;
-  std::vector<std::string> targets, params, starts, separations, avoids;
+  std::string model, out, max_mass, aero, flutter_gradient = "automatic";
+  std::vector<std::string> targets, params, starts, separations, avoids, maps;
   double tolerance_percent = 1.0;
   int n_starts = 4;
   int max_evaluations = 40;
@@ -34,6 +41,26 @@ struct DesignArgs {
   double fd_step = 0.01;
   bool evaluate_only = false;
 };
+
+// designed_aero.toml: the AERO.toml with [structure] model = "designed.toml" and its other relative
+// file paths (a coefficient file, a static lift curve) rewritten for `out`, where it is written.
+std::string designed_aero_toml(const std::string& aero_file, const fs::path& out) {
+  toml::table root = io::parse_toml_file(aero_file);
+  const fs::path base = fs::absolute(fs::path(aero_file)).parent_path();
+  auto rebase = [&](toml::table* t, const char* key, const std::vector<std::string>& builtin) {
+    if (!t) return;
+    const auto v = (*t)[key].value<std::string>();
+    if (!v || std::find(builtin.begin(), builtin.end(), *v) != builtin.end() || fs::path(*v).is_absolute()) return;
+    t->insert_or_assign(key, fs::relative(base / *v, fs::absolute(out)).generic_string());
+  };
+  if (auto* st = root["structure"].as_table()) st->insert_or_assign("model", "designed.toml");
+  rebase(root["aero"].as_table(), "onera_coefficients", halewing::aeroelastic::builtin_onera_set_names());
+  rebase(root["lco"].as_table(), "static_lift", {"naca0012-assumed"});
+  std::ostringstream os;
+  os << "# " << aero_file << " with the structure of designed.toml (halewing design; design.json beside this file)\n"
+     << root << "\n";
+  return os.str();
+}
 
 std::string trim(std::string s) { return io::trimmed(std::move(s)); }
 bool parse_double(const std::string& s, double& v) { return io::parse_number(s, v); }
@@ -88,6 +115,98 @@ std::optional<double> value_in_file(const toml::table& root, const std::string& 
   return std::nullopt;
 }
 
+// --map A=LIST --map B=LIST: the targets' quantities (their labels' frequencies, the flutter speed
+// and frequency) over the grid of two keys, one solve per point (a design map; no search).
+int run_map(const DesignArgs& a, const toml::table& root, const std::string& name, const calibration::DesignProblem& problem,
+            const std::optional<io::AeroInput>& aero) {
+  const std::string& file = a.model;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (a.maps.size() != 2) throw InputError(file, 0, "--map needs exactly two keys (--map A=LIST --map B=LIST)");
+  if (!a.params.empty() || a.evaluate_only)
+    throw InputError(file, 0, "--map makes a grid of its two keys: give no --param and no --evaluate-only with it");
+  io::DesignMap m;
+  m.name = name;
+  m.model_file = file;
+  m.aero_file = a.aero;
+  std::vector<calibration::Parameter> params;
+  std::vector<std::vector<double>> lists;
+  for (const auto& text : a.maps) {
+    const auto [key, list] = split_eq(text, "--map", file, "KEY=LIST (v1,v2,... or start:step:stop)");
+    const int line = io::override_line(root, key);
+    lists.push_back(io::parse_value_list(list, file, line, key));
+    toml::table copy = root;  // a numeric key of the model (InputError from apply_override otherwise)
+    io::apply_override(copy, file, key, lists.back().front());
+    if (!params.empty() && params.front().key == key) throw InputError(file, line, "--map " + key + " is given twice");
+    const auto [lo, hi] = std::minmax_element(lists.back().begin(), lists.back().end());
+    params.push_back({key, *lo, *hi > *lo ? *hi : *lo + 1, lists.back().front(), {}});
+  }
+  m.xkey = params[0].key;
+  m.ykey = params[1].key;
+  m.x = lists[0];
+  m.y = lists[1];
+  for (const auto& t : problem.targets) m.quantities.push_back(t.label);
+  if (problem.flutter_speed) m.quantities.push_back("flutter");
+  if (problem.flutter_frequency_hz) m.quantities.push_back("flutter_hz");
+  m.values.assign(m.quantities.size(), std::vector<std::vector<double>>(m.y.size(), std::vector<double>(m.x.size(), NAN)));
+
+  calibration::EvaluatorOptions eo;
+  eo.modes = a.modes;
+  if (aero && a.modes == 0) {
+    const int asked = aero->flap_modes + aero->lag_modes + aero->torsion_modes;
+    eo.modes = aero->structure_modes > 0 ? aero->structure_modes : std::max(io::read_model(file).solver.modes, 3 * asked);
+  }
+  eo.log = [](const std::string& s) { std::cerr << "  " << s << "\n"; };
+  const std::string model_file = file;
+  const calibration::ModelBuilder build = [model_file, params](const std::vector<double>& v) {
+    return io::read_model(model_file, {{params[0].key, v[0]}, {params[1].key, v[1]}});
+  };
+  calibration::ModalEvaluator ev(build, params, eo);
+  std::cerr << "halewing design --map: " << name << ": " << m.x.size() << " x " << m.y.size() << " grid of " << m.xkey
+            << " and " << m.ykey << "\n";
+  // Each label followed from the grid's first point (its label, else the best spanwise MAC).
+  std::vector<modal::SpanwiseShape> reference;
+  for (size_t i = 0; i < m.y.size(); ++i)
+    for (size_t j = 0; j < m.x.size(); ++j) {
+      const std::string where = m.xkey + " = " + std::to_string(m.x[j]) + ", " + m.ykey + " = " + std::to_string(m.y[i]);
+      try {
+        const auto pt = ev.solve({m.x[j], m.y[i]});
+        if (reference.empty()) {
+          for (const auto& t : problem.targets) {
+            const int k = calibration::mode_with_label(*pt, t.label);
+            if (k < 0) throw InputError(file, 0, "no mode of the model at the grid's first point is labelled " + t.label);
+            reference.push_back(pt->ids[k].shape);
+          }
+        }
+        for (size_t q = 0; q < problem.targets.size(); ++q) {
+          const int k = calibration::follow_mode(*pt, problem.targets[q].label, &reference[q]);
+          if (k >= 0) m.values[q][i][j] = pt->result.frequencies_hz[k];
+          else m.notes.push_back(problem.targets[q].label + " not found at " + where);
+        }
+        if (aero && (problem.flutter_speed || problem.flutter_frequency_hz)) {
+          const auto fp = io::design_flutter(*aero, *pt, false);
+          size_t q = problem.targets.size();
+          if (!fp.speed_m_s) m.notes.push_back("no flutter in the speed range at " + where);
+          if (problem.flutter_speed) m.values[q++][i][j] = fp.speed_m_s.value_or(NAN);
+          if (problem.flutter_frequency_hz) m.values[q][i][j] = fp.frequency_hz.value_or(NAN);
+        }
+      } catch (const SolverError& e) {
+        m.notes.push_back(std::string("failed at ") + where + ": " + e.what());
+      }
+    }
+  m.solves = ev.solves();
+  m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const fs::path out = a.out.empty() ? fs::path("out") / (name + "-design-map") : fs::path(a.out);
+  io::StagedDirectory stage(out);
+  std::vector<std::string> skipped;
+  const auto figures = io::write_design_map(stage.path(), m, &skipped);
+  stage.commit();
+  for (const auto& n : m.notes) std::cerr << "warning: " << n << "\n";
+  for (const auto& n : skipped) std::cerr << "warning: " << n << "\n";
+  std::cout << "wrote " << (out / "map.csv").string() << ", map.json and " << figures.size() << " figures (" << m.solves
+            << " FE solves, " << m.seconds << " s)\n";
+  return 0;
+}
+
 int run_design(const DesignArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::string& file = a.model;
@@ -105,15 +224,44 @@ int run_design(const DesignArgs& a) {
   for (const auto& t : a.targets) {
     const auto [label, value] = split_eq(t, "--target", file, "LABEL=HZ");
     const double hz = number(value, "--target " + label, file);
-    if (label == "flutter" || label == "flutter_frequency")
-      throw InputError(file, 0, "--target " + label + ": flutter targets need the FE-to-flutter coupling "
-                                "([structure] model in AERO.toml), which this version of halewing design does not "
-                                "drive yet: give frequency targets only");
-    if (!(hz > 0)) throw InputError(file, 0, "--target " + label + ": the frequency must be > 0 Hz");
     if (!target_labels.insert(label).second) throw InputError(file, 0, "--target " + label + " is given twice");
+    if (label == "flutter" || label == "flutter_hz") {
+      if (!(hz > 0))
+        throw InputError(file, 0, "--target " + label + ": the flutter " + (label == "flutter" ? "speed" : "frequency") +
+                                      " must be > 0");
+      if (a.aero.empty())
+        throw InputError(file, 0, "--target " + label + " needs the aerodynamics: give --aero AERO.toml (an AERO.toml "
+                                  "with [structure] model, which the design replaces by its own model)");
+      (label == "flutter" ? problem.flutter_speed : problem.flutter_frequency_hz) = hz;
+      continue;
+    }
+    if (!(hz > 0)) throw InputError(file, 0, "--target " + label + ": the frequency must be > 0 Hz");
     problem.targets.push_back({label, hz});
   }
-  if (problem.targets.empty()) throw InputError(file, 0, "give at least one --target LABEL=HZ");
+  target_labels.erase("flutter");
+  target_labels.erase("flutter_hz");
+  if (problem.targets.empty() && !problem.flutter_speed && !problem.flutter_frequency_hz)
+    throw InputError(file, 0, "give at least one --target LABEL=HZ");
+  calibration::FlutterGradient flutter_gradient = calibration::FlutterGradient::Automatic;
+  if (a.flutter_gradient == "finite-difference")
+    flutter_gradient = calibration::FlutterGradient::FiniteDifference;
+  else if (a.flutter_gradient == "frozen-shapes")
+    flutter_gradient = calibration::FlutterGradient::FrozenShapes;
+  else if (a.flutter_gradient != "automatic")
+    throw InputError(file, 0, "--flutter-gradient must be automatic, frozen-shapes or finite-difference (got " +
+                                  a.flutter_gradient + ")");
+  // The aerodynamics (read and checked before any solve): an AERO.toml that takes its structure from
+  // an FE model; the design's model takes that model's place.
+  std::optional<io::AeroInput> aero;
+  if (!a.aero.empty()) {
+    aero = io::read_aero_input(a.aero);
+    if (aero->structure_model.empty())
+      throw InputError(a.aero, 0, "--aero: the AERO.toml must take its structure from an FE model ([structure] model = "
+                                  "\"MODEL.toml\"), which the design replaces by its own model; [wing] or "
+                                  "[typical_section] structures cannot be designed");
+    if (!problem.flutter_speed && !problem.flutter_frequency_hz)
+      std::cerr << "warning: --aero is given without a flutter target: the flutter speed is not designed\n";
+  }
   auto target_of = [&](const std::string& l) -> const calibration::FrequencyTarget* {
     for (const auto& t : problem.targets)
       if (t.label == l) return &t;
@@ -149,6 +297,8 @@ int run_design(const DesignArgs& a) {
                                     "=" + std::to_string(t->hz) + " lies in");
     problem.bands.push_back({label, lo, hi});
   }
+
+  if (!a.maps.empty()) return run_map(a, root, name, problem, aero);
 
   // --- Parameters: KEY=LO:HI, numeric keys written in the model, start inside the bounds --------
   std::map<std::string, double> starts;
@@ -190,6 +340,12 @@ int run_design(const DesignArgs& a) {
   // --- The engine -------------------------------------------------------------------------------
   calibration::EvaluatorOptions eo;
   eo.modes = a.modes;
+  if (aero && a.modes == 0) {
+    // As many modes as `halewing flutter` computes for this AERO.toml (aeroelastic/fe_wing.hpp), so
+    // that the flutter of a design point uses its modes as they are.
+    const int asked = aero->flap_modes + aero->lag_modes + aero->torsion_modes;
+    eo.modes = aero->structure_modes > 0 ? aero->structure_modes : std::max(io::read_model(file).solver.modes, 3 * asked);
+  }
   eo.fd_step = a.fd_step;
   eo.log = [](const std::string& s) { std::cerr << "  " << s << "\n"; };
   const std::string model_file = file;
@@ -226,7 +382,14 @@ int run_design(const DesignArgs& a) {
   dopt.max_evaluations = a.max_evaluations;
   dopt.evaluate_only = a.evaluate_only;
   dopt.log = eo.log;
+  if (aero && (problem.flutter_speed || problem.flutter_frequency_hz)) {
+    const io::AeroInput in = *aero;
+    dopt.flutter = [in](const calibration::ModalPoint& at, bool gradient) { return io::design_flutter(in, at, gradient); };
+    dopt.flutter_gradient = flutter_gradient;
+    dopt.flutter_fd_step = a.fd_step;
+  }
   io::DesignReport report;
+  report.aero_file = a.aero;
   report.model_file = file;
   report.problem = problem;
   report.tolerance_percent = a.tolerance_percent;
@@ -244,6 +407,7 @@ int run_design(const DesignArgs& a) {
   io::write_text_atomic(stage.path() / "design.json", io::design_json(report).dump(2) + "\n");
   io::write_text_atomic(stage.path() / "report.html", io::design_html(report));
   io::write_text_atomic(stage.path() / "designed.toml", io::rewritten_model_toml(root, file, designed, out, header.str()));
+  if (aero) io::write_text_atomic(stage.path() / "designed_aero.toml", designed_aero_toml(a.aero, out));
   stage.commit();
 
   for (size_t i = 0; i < problem.targets.size(); ++i)
@@ -252,6 +416,13 @@ int run_design(const DesignArgs& a) {
   for (size_t k = 0; k < params.size(); ++k)
     std::cout << params[k].key << ": " << params[k].start << " -> " << res.values[k]
               << (res.at_bound[k] ? " (at a bound)" : "") << "\n";
+  if (problem.flutter_speed)
+    std::cout << "flutter: target " << *problem.flutter_speed << " m/s, achieved " << res.flutter_speed.value_or(NAN)
+              << " m/s (" << res.flutter_error_percent.value_or(NAN) << " %)"
+              << (res.flutter_mode.size() == 2 ? ", " + res.flutter_mode[0] + "/" + res.flutter_mode[1] : std::string()) << "\n";
+  if (problem.flutter_frequency_hz)
+    std::cout << "flutter_hz: target " << *problem.flutter_frequency_hz << " Hz, achieved "
+              << res.flutter_frequency_hz.value_or(NAN) << " Hz (" << res.flutter_frequency_error_percent.value_or(NAN) << " %)\n";
   for (const auto& c : res.constraints)
     std::cout << c.description << ": " << c.value << (c.satisfied ? " (satisfied)" : " (VIOLATED)") << "\n";
   for (const auto& w : res.warnings) std::cerr << "warning: " << w << "\n";
@@ -266,10 +437,14 @@ halewing::app::CommandRegistrar reg("design", [](CLI::App& parent) {
   auto args = std::make_shared<DesignArgs>();
   auto* cmd = parent.add_subcommand("design", "inverse design: parameter values for target natural frequencies (NLopt)");
   cmd->add_option("model", args->model, "MODEL.toml")->required();
-  cmd->add_option("--target", args->targets, "LABEL=HZ: a mode label (1B, 1C, 1T, ...) and its target frequency (repeat)")
+  cmd->add_option("--target", args->targets,
+                  "LABEL=HZ: a mode label (1B, 1C, 1T, ...) and its target frequency, or flutter=M_S, flutter_hz=HZ "
+                  "(with --aero) (repeat)")
       ->required();
-  cmd->add_option("--param", args->params, "KEY=LO:HI, a numeric dotted key of the model and its bounds (repeat)")
-      ->required();
+  cmd->add_option("--param", args->params, "KEY=LO:HI, a numeric dotted key of the model and its bounds (repeat)");
+  cmd->add_option("--map", args->maps,
+                  "KEY=LIST (twice): a design map instead of a search: the targets' quantities over the grid of two "
+                  "keys (LIST v1,v2,... or start:step:stop), contour figures");
   cmd->add_option("--start", args->starts, "KEY=VALUE: start value of a --param (default: the value in MODEL.toml)");
   cmd->add_option("--max-mass", args->max_mass, "constraint: total mass (elements + point masses) at most KG");
   cmd->add_option("--separate", args->separations, "A,B=HZ: constraint: |f_A - f_B| at least HZ (repeat)");
@@ -282,6 +457,11 @@ halewing::app::CommandRegistrar reg("design", [](CLI::App& parent) {
                   "finite-difference step for mesh-changing keys, fraction of HI-LO (default 0.01)");
   cmd->add_flag("--evaluate-only", args->evaluate_only,
                 "no search: frequencies and elasticities at the start point (a design map's table)");
+  cmd->add_option("--aero", args->aero,
+                  "AERO.toml with [structure] model (replaced by the design's model): the flutter of flutter targets");
+  cmd->add_option("--flutter-gradient", args->flutter_gradient,
+                  "automatic (default: per parameter, the chain rule where it agrees with re-solved models), "
+                  "frozen-shapes (chain rule through the frequencies) or finite-difference (re-solved models)");
   cmd->add_option("--out", args->out, "output directory (default out/<name>-design)");
   cmd->callback([args] { halewing::app::set_exit_code(run_design(*args)); });
 });

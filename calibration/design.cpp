@@ -1,7 +1,10 @@
-// Inverse design by NLopt SLSQP on log-frequency misfits; see design.hpp for the equations.
+// Inverse design on log misfits: Ceres LM (bounds only) or NLopt SLSQP (constraints); see design.hpp.
 #include "calibration/design.hpp"
 
+#include <ceres/ceres.h>
 #include <nlopt.hpp>
+
+#include <exception>
 
 #include <algorithm>
 #include <chrono>
@@ -46,16 +49,103 @@ struct Eval {
   std::shared_ptr<const ModalPoint> point;
   std::vector<int> mode;       // per target, then per constrained label (see Labels)
   std::vector<double> f;       // frequency per entry of `mode`
+  FlutterPoint flutter;        // with a flutter target
+  std::vector<double> r;       // residuals: frequency targets, then flutter speed, flutter frequency
+  std::vector<double> achieved;  // per residual
   double objective = 0;
   std::vector<double> c;       // constraint values (<= 0 satisfied)
   double mass = 0;
   bool have_gradient = false;
   Eigen::MatrixXd df_du;       // entries of `mode` x parameters
+  Eigen::MatrixXd dflutter_dp; // speed, frequency x parameters (with a flutter target)
+  Eigen::MatrixXd dr_du;       // residuals x parameters
   Eigen::VectorXd dmass_du;
   FrequencySensitivities sens;
 };
 
+class LeastSquaresCost : public ceres::CostFunction {
+ public:
+  using Fn = std::function<bool(const double*, double*, double*)>;
+  LeastSquaresCost(int rows, int n, Fn f) : f_(std::move(f)) {
+    set_num_residuals(rows);
+    mutable_parameter_block_sizes()->push_back(n);
+  }
+  bool Evaluate(double const* const* x, double* r, double** j) const override { return f_(x[0], r, j ? j[0] : nullptr); }
+
+ private:
+  Fn f_;
+};
+
+class StopWhen : public ceres::IterationCallback {
+ public:
+  explicit StopWhen(std::function<bool()> done) : done_(std::move(done)) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return done_() ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  std::function<bool()> done_;
+};
+
 }  // namespace
+
+const char* flutter_gradient_name(FlutterGradient g) {
+  return g == FlutterGradient::FrozenShapes ? "frozen-shapes" : g == FlutterGradient::FiniteDifference ? "finite-difference"
+                                                                                                     : "automatic";
+}
+
+Eigen::MatrixXd flutter_gradient(ModalEvaluator& ev, const ModalPoint& at, const FrequencySensitivities& sens,
+                                 const FlutterFunction& flutter, FlutterGradient method, double fd_step) {
+  if (method == FlutterGradient::Automatic) throw std::invalid_argument("flutter_gradient: give a method per parameter");
+  return flutter_gradient(ev, at, sens, flutter, std::vector<FlutterGradient>(ev.parameters().size(), method), fd_step);
+}
+
+Eigen::MatrixXd flutter_gradient(ModalEvaluator& ev, const ModalPoint& at, const FrequencySensitivities& sens,
+                                 const FlutterFunction& flutter, const std::vector<FlutterGradient>& per_parameter,
+                                 double fd_step) {
+  const std::vector<Parameter>& par = ev.parameters();
+  const int np = int(par.size());
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(2, np);
+  const bool any_frozen = std::count(per_parameter.begin(), per_parameter.end(), FlutterGradient::FrozenShapes) > 0;
+  if (any_frozen) {
+    const FlutterPoint fp = flutter(at, true);
+    const Eigen::Index nm = sens.df_dp.rows();
+    if (fp.dspeed_df.size() != nm || fp.dfrequency_df.size() != nm)
+      throw SolverError("design: the flutter gradient has " + std::to_string(fp.dspeed_df.size()) +
+                        " entries for the point's " + std::to_string(nm) + " modes");
+    for (int k = 0; k < np; ++k)
+      if (per_parameter[k] == FlutterGradient::FrozenShapes) {
+        g(0, k) = fp.dspeed_df.dot(sens.df_dp.col(k));
+        g(1, k) = fp.dfrequency_df.dot(sens.df_dp.col(k));
+      }
+    if (!std::count(per_parameter.begin(), per_parameter.end(), FlutterGradient::FiniteDifference)) return g;
+  }
+  const FlutterPoint centre = flutter(at, false);
+  if (!centre.speed_m_s) throw SolverError("design: no flutter at the point whose flutter gradient is asked");
+  for (int k = 0; k < np; ++k) {
+    if (per_parameter[k] != FlutterGradient::FiniteDifference) continue;
+    // The evaluator's finite-difference steps (fd_step of the range, one-sided at a bound), so that a
+    // mesh-changing key's neighbours come from the solve cache.
+    const double p = at.values[k], h = fd_step * (par[k].upper - par[k].lower);
+    double hm = std::min(h, p - par[k].lower), hp = std::min(h, par[k].upper - p);
+    if (hm < 1e-3 * h) hm = 0;
+    if (hp < 1e-3 * h) hp = 0;
+    if (hm == 0 && hp == 0) throw SolverError("parameter " + par[k].key + ": no room for a finite difference");
+    auto at_step = [&](double d) {
+      if (d == 0) return centre;
+      std::vector<double> v = at.values;
+      v[k] = p + d;
+      const FlutterPoint q = flutter(*ev.solve(v), false);
+      if (!q.speed_m_s)
+        throw SolverError("design: no flutter at " + par[k].key + " = " + fmt(v[k]) + " (flutter gradient)");
+      return q;
+    };
+    const FlutterPoint m = at_step(-hm), pl = at_step(hp);
+    g(0, k) = (*pl.speed_m_s - *m.speed_m_s) / (hm + hp);
+    g(1, k) = (*pl.frequency_hz - *m.frequency_hz) / (hm + hp);
+  }
+  return g;
+}
 
 int mode_with_label(const ModalPoint& at, const std::string& label) {
   for (size_t j = 0; j < at.ids.size(); ++j)
@@ -105,14 +195,31 @@ DesignResult design(ModalEvaluator& ev, const ModelBuilder& build, const DesignP
   auto log = [&](const std::string& s) {
     if (options.log) options.log(s);
   };
-  if (nt == 0) throw std::invalid_argument("design: no targets");
+  const bool target_speed = problem.flutter_speed.has_value();
+  const bool target_ffreq = problem.flutter_frequency_hz.has_value();
+  const bool has_flutter = target_speed || target_ffreq;
+  if (nt == 0 && !has_flutter) throw std::invalid_argument("design: no targets");
   if (np == 0) throw std::invalid_argument("design: no parameters");
   for (const auto& t : problem.targets)
     if (!(t.hz > 0)) throw std::invalid_argument("design: target " + t.label + " must be > 0 Hz");
+  if (target_speed && !(*problem.flutter_speed > 0)) throw std::invalid_argument("design: the flutter speed target must be > 0");
+  if (target_ffreq && !(*problem.flutter_frequency_hz > 0))
+    throw std::invalid_argument("design: the flutter frequency target must be > 0");
+  if (has_flutter && !options.flutter) throw std::invalid_argument("design: a flutter target needs a flutter function");
   for (const auto& s : problem.separations)
     if (!(s.min_hz > 0)) throw std::invalid_argument("design: separation must be > 0 Hz");
   for (const auto& b : problem.bands)
     if (!(b.lower_hz < b.upper_hz)) throw std::invalid_argument("design: band lower must be below upper");
+
+  // Residual rows: the frequency targets, then the flutter speed and the flutter frequency.
+  std::vector<std::string> rows;
+  std::vector<double> row_target;
+  for (const auto& t : problem.targets) rows.push_back(t.label), row_target.push_back(t.hz);
+  const int row_speed = target_speed ? int(rows.size()) : -1;
+  if (target_speed) rows.push_back("flutter"), row_target.push_back(*problem.flutter_speed);
+  const int row_ffreq = target_ffreq ? int(rows.size()) : -1;
+  if (target_ffreq) rows.push_back("flutter_hz"), row_target.push_back(*problem.flutter_frequency_hz);
+  const int nr = int(rows.size());
 
   // Labels followed: targets first, then those only the constraints name.
   std::vector<std::string> labels;
@@ -128,6 +235,7 @@ DesignResult design(ModalEvaluator& ev, const ModelBuilder& build, const DesignP
   std::vector<int> band_idx;
   for (const auto& b : problem.bands) band_idx.push_back(label_index(b.label));
   const int nl = int(labels.size());
+  const int nc = (problem.max_total_mass > 0 ? 1 : 0) + int(sep_idx.size()) + int(band_idx.size());
 
   std::vector<double> start(np);
   for (int k = 0; k < np; ++k) start[k] = par[k].start;
@@ -139,22 +247,41 @@ DesignResult design(ModalEvaluator& ev, const ModelBuilder& build, const DesignP
     reference[i] = p0->ids[j].shape;
   }
 
+  // Scaled variables: logarithmic for a positive lower bound, linear otherwise.
+  std::vector<bool> log_scaled(np);
+  for (int k = 0; k < np; ++k) log_scaled[k] = par[k].lower > 0;
+  auto u_of = [&](int k, double p) {
+    const Parameter& q = par[k];
+    return log_scaled[k] ? std::log(p / q.lower) / std::log(q.upper / q.lower) : (p - q.lower) / (q.upper - q.lower);
+  };
+  auto p_of = [&](int k, double u) {
+    const Parameter& q = par[k];
+    const double p = log_scaled[k] ? q.lower * std::pow(q.upper / q.lower, u) : q.lower + u * (q.upper - q.lower);
+    return std::clamp(p, q.lower, q.upper);
+  };
+  auto dp_du = [&](int k, double p) {
+    const Parameter& q = par[k];
+    return log_scaled[k] ? p * std::log(q.upper / q.lower) : q.upper - q.lower;
+  };
   std::vector<double> u_start(np);
-  for (int k = 0; k < np; ++k) u_start[k] = (start[k] - par[k].lower) / (par[k].upper - par[k].lower);
+  for (int k = 0; k < np; ++k) u_start[k] = std::clamp(u_of(k, start[k]), 0.0, 1.0);
   auto to_p = [&](const std::vector<double>& u) {
     if (u == u_start) return start;  // exactly the start values (the solve cache is keyed by them)
     std::vector<double> p(np);
-    for (int k = 0; k < np; ++k)
-      p[k] = std::clamp(par[k].lower + u[k] * (par[k].upper - par[k].lower), par[k].lower, par[k].upper);
+    for (int k = 0; k < np; ++k) p[k] = p_of(k, u[k]);
     return p;
   };
 
   DesignResult res;
   res.parameters = par;
+  res.rows = rows;
   int evaluations = 0;
   std::optional<Eval> last;
+  bool fresh = false;  // the last evaluate() solved a new point
+  std::vector<FlutterGradient> fg_method;  // per parameter, decided at the first gradient point
 
   auto evaluate = [&](const std::vector<double>& u, bool gradient) -> const Eval& {
+    fresh = false;
     if (last && last->u == u && (last->have_gradient || !gradient)) return *last;
     if (!last || last->u != u) {
       Eval e;
@@ -171,8 +298,25 @@ DesignResult design(ModalEvaluator& ev, const ModelBuilder& build, const DesignP
         e.f[i] = e.point->result.frequencies_hz[e.mode[i]];
         if (!(e.f[i] > 0)) throw SolverError("design: mode " + labels[i] + " has zero frequency at a design point");
       }
+      for (int i = 0; i < nt; ++i) e.achieved.push_back(e.f[i]);
+      if (has_flutter) {
+        e.flutter = options.flutter(*e.point, false);
+        if (!e.flutter.speed_m_s || !e.flutter.frequency_hz || !(*e.flutter.speed_m_s > 0))
+          throw SolverError("design: no flutter in the speed range at a design point (" +
+                            [&] {
+                              std::string w;
+                              for (int k = 0; k < np; ++k) w += (k ? ", " : "") + par[k].key + " = " + fmt(e.p[k]);
+                              return w;
+                            }() +
+                            "); widen [sweep] speeds of the AERO.toml");
+        if (target_speed) e.achieved.push_back(*e.flutter.speed_m_s);
+        if (target_ffreq) e.achieved.push_back(*e.flutter.frequency_hz);
+      }
       double F = 0;
-      for (int i = 0; i < nt; ++i) F += 0.5 * std::pow(std::log(e.f[i] / problem.targets[i].hz), 2);
+      for (int i = 0; i < nr; ++i) {
+        e.r.push_back(std::log(e.achieved[i] / row_target[i]));
+        F += 0.5 * e.r[i] * e.r[i];
+      }
       e.objective = F;
       e.mass = e.point->result.system.total_mass;
       if (problem.max_total_mass > 0) e.c.push_back((e.mass - problem.max_total_mass) / problem.max_total_mass);
@@ -186,6 +330,7 @@ DesignResult design(ModalEvaluator& ev, const ModelBuilder& build, const DesignP
         e.c.push_back((f - lo) * (hi - f) / (h * h));
       }
       last = std::move(e);
+      fresh = true;
     }
     if (gradient) {
       Eval& e = *last;
@@ -193,7 +338,36 @@ DesignResult design(ModalEvaluator& ev, const ModelBuilder& build, const DesignP
       const FrequencySensitivities& s = e.sens;
       e.df_du.resize(nl, np);
       for (int i = 0; i < nl; ++i)
-        for (int k = 0; k < np; ++k) e.df_du(i, k) = s.df_dp(e.mode[i], k) * (par[k].upper - par[k].lower);
+        for (int k = 0; k < np; ++k) e.df_du(i, k) = s.df_dp(e.mode[i], k) * dp_du(k, e.p[k]);
+      e.dr_du.resize(nr, np);
+      for (int i = 0; i < nt; ++i) e.dr_du.row(i) = e.df_du.row(i) / e.f[i];
+      if (has_flutter) {
+        if (fg_method.empty()) {
+          // The methods, decided at the first gradient point (see FlutterGradient::Automatic).
+          fg_method.assign(np, options.flutter_gradient);
+          if (options.flutter_gradient == FlutterGradient::Automatic) {
+            std::vector<FlutterGradient> frozen(np, FlutterGradient::FrozenShapes), fd(np, FlutterGradient::FiniteDifference);
+            std::vector<bool> re_solved(np);
+            for (int k = 0; k < np; ++k) re_solved[k] = s.method[k] == SensitivityMethod::FiniteDifference;
+            const Eigen::MatrixXd gf = flutter_gradient(ev, *e.point, s, options.flutter, frozen, options.flutter_fd_step);
+            const Eigen::MatrixXd gd = flutter_gradient(ev, *e.point, s, options.flutter, fd, options.flutter_fd_step);
+            for (int k = 0; k < np; ++k) {
+              bool agree = !re_solved[k];
+              for (int row = 0; row < 2 && agree; ++row)
+                agree = gf(row, k) * gd(row, k) > 0 && std::abs(gf(row, k) - gd(row, k)) <= 0.1 * std::abs(gd(row, k));
+              fg_method[k] = agree ? FlutterGradient::FrozenShapes : FlutterGradient::FiniteDifference;
+              log("flutter gradient of " + par[k].key + ": frozen shapes " + fmt(gf(0, k), 4) + ", re-solved " +
+                  fmt(gd(0, k), 4) + " m/s per unit" + (re_solved[k] ? " (a re-solved key)" : "") + ": " +
+                  flutter_gradient_name(fg_method[k]));
+            }
+          }
+        }
+        e.dflutter_dp = flutter_gradient(ev, *e.point, s, options.flutter, fg_method, options.flutter_fd_step);
+        for (int k = 0; k < np; ++k) {
+          if (target_speed) e.dr_du(row_speed, k) = e.dflutter_dp(0, k) * dp_du(k, e.p[k]) / *e.flutter.speed_m_s;
+          if (target_ffreq) e.dr_du(row_ffreq, k) = e.dflutter_dp(1, k) * dp_du(k, e.p[k]) / *e.flutter.frequency_hz;
+        }
+      }
       e.dmass_du = Eigen::VectorXd::Zero(np);
       if (problem.max_total_mass > 0) {
         for (int k = 0; k < np; ++k) {
@@ -201,7 +375,7 @@ DesignResult design(ModalEvaluator& ev, const ModelBuilder& build, const DesignP
           std::vector<double> pm = e.p, pp = e.p;
           pm[k] = std::max(par[k].lower, e.p[k] - h);
           pp[k] = std::min(par[k].upper, e.p[k] + h);
-          e.dmass_du(k) = (model_mass(build, pp) - model_mass(build, pm)) / (pp[k] - pm[k]) * range;
+          e.dmass_du(k) = (model_mass(build, pp) - model_mass(build, pm)) / (pp[k] - pm[k]) * dp_du(k, e.p[k]);
         }
       }
       e.have_gradient = true;
@@ -222,10 +396,47 @@ DesignResult design(ModalEvaluator& ev, const ModelBuilder& build, const DesignP
     return v;
   };
   auto meets_targets = [&](const Eval& e, double tol) {
-    for (int i = 0; i < nt; ++i)
-      if (std::abs(e.f[i] / problem.targets[i].hz - 1) > tol) return false;
+    for (int i = 0; i < nr; ++i)
+      if (std::abs(e.achieved[i] / row_target[i] - 1) > tol) return false;
     return true;
   };
+  // Records an evaluated point (history, best, progress line); true when it meets the targets well
+  // inside the tolerance with every constraint satisfied (the search may stop: polishing further to
+  // machine level costs solves and buys nothing).
+  auto note = [&](const Eval& e, int s) {
+    ++evaluations;
+    const double v = violation_of(e);
+    const bool feas = v <= kFeasible;
+    if (!best.any || (feas && (!best.feasible || e.objective < best.objective)) ||
+        (!feas && !best.feasible && v < best.violation)) {
+      best = {true, feas, e.objective, v, s, e.u};
+    }
+    DesignIteration it;
+    it.start = s;
+    it.evaluation = evaluations;
+    it.values = e.p;
+    it.achieved = e.achieved;
+    it.objective = e.objective;
+    it.total_mass = e.mass;
+    it.max_violation = v;
+    it.solves = ev.solves();
+    it.seconds = since(t0);
+    res.history.push_back(it);
+    std::string line = "  eval " + std::to_string(evaluations) + ":";
+    for (int i = 0; i < nr; ++i)
+      line += " " + rows[i] + " " + fmt(e.achieved[i], 5) + (i == row_speed ? " m/s (" : " Hz (") +
+              fmt(100 * (e.achieved[i] / row_target[i] - 1), 3) + " %)";
+    if (!e.c.empty()) line += ", violation " + fmt(v, 3);
+    line += " [" + std::to_string(ev.solves()) + " solves, " + fmt(it.seconds, 4) + " s]";
+    log(line);
+    return feas && meets_targets(e, 0.1 * options.tolerance);
+  };
+
+  const bool least_squares = options.method == DesignOptions::Method::LeastSquares ||
+                             (options.method == DesignOptions::Method::Automatic && nc == 0);
+  if (least_squares && nc > 0) throw std::invalid_argument("design: the least-squares search keeps no constraints");
+  res.method = least_squares ? "least-squares (Ceres Levenberg-Marquardt)" : "SLSQP (NLopt)";
+  if (has_flutter) res.flutter_gradient = flutter_gradient_name(options.flutter_gradient);
 
   if (options.evaluate_only) {
     const std::vector<double> u0 = u_start;
@@ -237,113 +448,145 @@ DesignResult design(ModalEvaluator& ev, const ModelBuilder& build, const DesignP
     std::vector<double> u0(np);
     for (int k = 0; k < np; ++k)
       u0[k] = s == 0 ? u_start[k] : halton(s, kPrimes[k % (sizeof kPrimes / sizeof *kPrimes)]);
-    log("start " + std::to_string(s + 1) + " of at most " + std::to_string(starts));
-    nlopt::opt opt(nlopt::LD_SLSQP, unsigned(np));
-    opt.set_lower_bounds(std::vector<double>(np, 0.0));
-    opt.set_upper_bounds(std::vector<double>(np, 1.0));
-    opt.set_maxeval(options.max_evaluations);
-    opt.set_xtol_abs(1e-7);
-    opt.set_ftol_abs(1e-14);
+    log("start " + std::to_string(s + 1) + " of at most " + std::to_string(starts) + " (" + res.method + ")");
     bool start_reached = false;
+    std::string outcome;
 
-    struct Ctx {
-      std::function<double(const std::vector<double>&, std::vector<double>&)> f;
-    };
-    Ctx objective_ctx{[&](const std::vector<double>& u, std::vector<double>& g) {
-      const Eval& e = evaluate(u, !g.empty());
-      ++evaluations;
-      if (!g.empty()) {
-        for (int k = 0; k < np; ++k) {
-          double d = 0;
-          for (int i = 0; i < nt; ++i) d += std::log(e.f[i] / problem.targets[i].hz) * e.df_du(i, k) / e.f[i];
-          g[k] = d;
-        }
+    if (least_squares) {
+      // Bounded nonlinear least squares on the log residuals. A point that cannot be solved (or has no
+      // flutter in the speed range) is an invalid step: the trust region shrinks.
+      std::exception_ptr fatal;
+      std::string last_failure;
+      std::vector<double> x = u0;
+      ceres::Problem cp;
+      cp.AddResidualBlock(new LeastSquaresCost(nr, np,
+                                               [&](const double* xu, double* r, double* jac) {
+                                                 std::vector<double> u(xu, xu + np);
+                                                 for (double& v : u) v = std::clamp(v, 0.0, 1.0);
+                                                 try {
+                                                   const Eval& e = evaluate(u, jac != nullptr);
+                                                   if (fresh && note(e, s)) start_reached = true;
+                                                   for (int i = 0; i < nr; ++i) r[i] = e.r[i];
+                                                   if (jac)
+                                                     for (int i = 0; i < nr; ++i)
+                                                       for (int k = 0; k < np; ++k) jac[i * np + k] = e.dr_du(i, k);
+                                                   return true;
+                                                 } catch (const SolverError& err) {
+                                                   last_failure = err.what();
+                                                   log(std::string("  step rejected: ") + err.what());
+                                                   if (u == u0) fatal = std::current_exception();
+                                                   return false;
+                                                 } catch (...) {
+                                                   fatal = std::current_exception();
+                                                   return false;
+                                                 }
+                                               }),
+                          nullptr, x.data());
+      for (int k = 0; k < np; ++k) {
+        cp.SetParameterLowerBound(x.data(), k, 0.0);
+        cp.SetParameterUpperBound(x.data(), k, 1.0);
       }
-      const double v = violation_of(e);
-      const bool feas = v <= kFeasible;
-      if (!best.any || (feas && (!best.feasible || e.objective < best.objective)) ||
-          (!feas && !best.feasible && v < best.violation)) {
-        best = {true, feas, e.objective, v, s, e.u};
-      }
-      DesignIteration it;
-      it.start = s;
-      it.evaluation = evaluations;
-      it.values = e.p;
-      for (int i = 0; i < nt; ++i) it.achieved_hz.push_back(e.f[i]);
-      it.objective = e.objective;
-      it.total_mass = e.mass;
-      it.max_violation = v;
-      it.solves = ev.solves();
-      it.seconds = since(t0);
-      res.history.push_back(it);
-      std::string line = "  eval " + std::to_string(evaluations) + ":";
-      for (int i = 0; i < nt; ++i)
-        line += " " + labels[i] + " " + fmt(e.f[i], 5) + " Hz (" + fmt(100 * (e.f[i] / problem.targets[i].hz - 1), 3) + " %)";
-      if (!e.c.empty()) line += ", violation " + fmt(v, 3);
-      log(line);
-      // Well inside the tolerance and feasible: stop this start (SLSQP would polish to machine level).
-      if (feas && meets_targets(e, 0.1 * options.tolerance)) {
-        start_reached = true;
-        opt.force_stop();
-      }
-      return e.objective;
-    }};
-    opt.set_min_objective(
-        [](const std::vector<double>& u, std::vector<double>& g, void* d) { return static_cast<Ctx*>(d)->f(u, g); },
-        &objective_ctx);
+      ceres::Solver::Options so;
+      so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+      so.linear_solver_type = ceres::DENSE_QR;
+      so.max_num_iterations = options.max_evaluations;
+      // Mostly Gauss-Newton from the first step (the log residuals are close to linear in the
+      // scaled variables); a step that raises the cost is rejected and damps the next.
+      so.initial_trust_region_radius = 1e3;
+      so.max_num_line_search_step_size_iterations = 0;  // see calibration/model_updating.cpp
+      so.function_tolerance = 1e-12;
+      so.gradient_tolerance = 1e-12;
+      so.parameter_tolerance = 1e-10;
+      so.num_threads = 1;
+      so.logging_type = ceres::SILENT;
+      so.minimizer_progress_to_stdout = false;
+      StopWhen stop([&] { return start_reached || evaluations >= (s + 1) * options.max_evaluations; });
+      so.callbacks.push_back(&stop);
+      ceres::Solver::Summary summary;
+      ceres::Solve(so, &cp, &summary);
+      if (fatal) std::rethrow_exception(fatal);
+      outcome = start_reached ? "targets met" : "Ceres: " + summary.message;
+      if (!last_failure.empty() && !start_reached) outcome += "; last rejected point: " + last_failure;
+    } else {
+      nlopt::opt opt(nlopt::LD_SLSQP, unsigned(np));
+      opt.set_lower_bounds(std::vector<double>(np, 0.0));
+      opt.set_upper_bounds(std::vector<double>(np, 1.0));
+      opt.set_maxeval(options.max_evaluations);
+      opt.set_xtol_abs(1e-7);
+      opt.set_ftol_abs(1e-14);
 
-    // Constraints, one NLopt callback each (index into Eval::c).
-    struct CCtx {
-      std::function<double(const std::vector<double>&, std::vector<double>&)> f;
-    };
-    std::vector<CCtx> cctx;
-    const int nc = (problem.max_total_mass > 0 ? 1 : 0) + int(sep_idx.size()) + int(band_idx.size());
-    cctx.reserve(nc);
-    for (int c = 0; c < nc; ++c) {
-      cctx.push_back({[&, c](const std::vector<double>& u, std::vector<double>& g) {
+      struct Ctx {
+        std::function<double(const std::vector<double>&, std::vector<double>&)> f;
+      };
+      Ctx objective_ctx{[&](const std::vector<double>& u, std::vector<double>& g) {
         const Eval& e = evaluate(u, !g.empty());
-        if (!g.empty()) {
-          int off = c;
-          if (problem.max_total_mass > 0) {
-            if (off == 0) {
-              for (int k = 0; k < np; ++k) g[k] = e.dmass_du(k) / problem.max_total_mass;
+        if (!g.empty())
+          for (int k = 0; k < np; ++k) {
+            double d = 0;
+            for (int i = 0; i < nr; ++i) d += e.r[i] * e.dr_du(i, k);
+            g[k] = d;
+          }
+        if (note(e, s)) {
+          start_reached = true;
+          opt.force_stop();
+        }
+        return e.objective;
+      }};
+      opt.set_min_objective(
+          [](const std::vector<double>& u, std::vector<double>& g, void* d) { return static_cast<Ctx*>(d)->f(u, g); },
+          &objective_ctx);
+
+      // Constraints, one NLopt callback each (index into Eval::c).
+      struct CCtx {
+        std::function<double(const std::vector<double>&, std::vector<double>&)> f;
+      };
+      std::vector<CCtx> cctx;
+      cctx.reserve(nc);
+      for (int c = 0; c < nc; ++c) {
+        cctx.push_back({[&, c](const std::vector<double>& u, std::vector<double>& g) {
+          const Eval& e = evaluate(u, !g.empty());
+          if (!g.empty()) {
+            int off = c;
+            if (problem.max_total_mass > 0) {
+              if (off == 0) {
+                for (int k = 0; k < np; ++k) g[k] = e.dmass_du(k) / problem.max_total_mass;
+                return e.c[c];
+              }
+              --off;
+            }
+            if (off < int(sep_idx.size())) {
+              const auto [a, b] = sep_idx[off];
+              const double d = problem.separations[off].min_hz, sg = e.f[a] >= e.f[b] ? 1.0 : -1.0;
+              for (int k = 0; k < np; ++k) g[k] = -sg * (e.df_du(a, k) - e.df_du(b, k)) / d;
               return e.c[c];
             }
-            --off;
+            off -= int(sep_idx.size());
+            const double lo = problem.bands[off].lower_hz, hi = problem.bands[off].upper_hz, h = 0.5 * (hi - lo);
+            const int i = band_idx[off];
+            for (int k = 0; k < np; ++k) g[k] = (hi + lo - 2 * e.f[i]) * e.df_du(i, k) / (h * h);
           }
-          if (off < int(sep_idx.size())) {
-            const auto [a, b] = sep_idx[off];
-            const double d = problem.separations[off].min_hz, sg = e.f[a] >= e.f[b] ? 1.0 : -1.0;
-            for (int k = 0; k < np; ++k) g[k] = -sg * (e.df_du(a, k) - e.df_du(b, k)) / d;
-            return e.c[c];
-          }
-          off -= int(sep_idx.size());
-          const double lo = problem.bands[off].lower_hz, hi = problem.bands[off].upper_hz, h = 0.5 * (hi - lo);
-          const int i = band_idx[off];
-          for (int k = 0; k < np; ++k) g[k] = (hi + lo - 2 * e.f[i]) * e.df_du(i, k) / (h * h);
-        }
-        return e.c[c];
-      }});
-    }
-    for (auto& c : cctx)
-      opt.add_inequality_constraint(
-          [](const std::vector<double>& u, std::vector<double>& g, void* d) { return static_cast<CCtx*>(d)->f(u, g); },
-          &c, 1e-8);
+          return e.c[c];
+        }});
+      }
+      for (auto& c : cctx)
+        opt.add_inequality_constraint(
+            [](const std::vector<double>& u, std::vector<double>& g, void* d) { return static_cast<CCtx*>(d)->f(u, g); },
+            &c, 1e-8);
 
-    std::vector<double> u = u0;
-    double fval = 0;
-    std::string outcome;
-    try {
-      const nlopt::result r = opt.optimize(u, fval);
-      outcome = "NLopt result " + std::to_string(int(r));
-    } catch (const nlopt::forced_stop&) {
-      outcome = start_reached ? "targets met" : "stopped";
-    } catch (const nlopt::roundoff_limited&) {
-      outcome = "round-off limited";
-    } catch (const std::runtime_error& e) {
-      // nlopt::failure and friends derive from runtime_error; SolverError and InputError propagate.
-      if (dynamic_cast<const SolverError*>(&e) || dynamic_cast<const InputError*>(&e)) throw;
-      outcome = std::string("NLopt: ") + e.what();
+      std::vector<double> u = u0;
+      double fval = 0;
+      try {
+        const nlopt::result r = opt.optimize(u, fval);
+        outcome = "NLopt result " + std::to_string(int(r));
+      } catch (const nlopt::forced_stop&) {
+        outcome = start_reached ? "targets met" : "stopped";
+      } catch (const nlopt::roundoff_limited&) {
+        outcome = "round-off limited";
+      } catch (const std::runtime_error& e) {
+        // nlopt::failure and friends derive from runtime_error; SolverError and InputError propagate.
+        if (dynamic_cast<const SolverError*>(&e) || dynamic_cast<const InputError*>(&e)) throw;
+        outcome = std::string("NLopt: ") + e.what();
+      }
     }
     ++res.starts_run;
     res.start_outcomes.push_back("start " + std::to_string(s + 1) + ": " + outcome);
@@ -366,12 +609,28 @@ DesignResult design(ModalEvaluator& ev, const ModelBuilder& build, const DesignP
     res.mode_index.push_back(e.mode[i]);
     res.error_percent.push_back(100 * (e.f[i] / problem.targets[i].hz - 1));
   }
+  if (has_flutter) {
+    for (auto m : fg_method) res.flutter_gradient_methods.push_back(flutter_gradient_name(m));
+    res.flutter_speed = e.flutter.speed_m_s;
+    res.flutter_frequency_hz = e.flutter.frequency_hz;
+    res.flutter_mode = e.flutter.mode;
+    if (target_speed) res.flutter_error_percent = 100 * (*e.flutter.speed_m_s / *problem.flutter_speed - 1);
+    if (target_ffreq)
+      res.flutter_frequency_error_percent = 100 * (*e.flutter.frequency_hz / *problem.flutter_frequency_hz - 1);
+  }
   for (int k = 0; k < np; ++k) {
     const double tol = 1e-6 * (par[k].upper - par[k].lower);
     res.at_bound.push_back(e.p[k] <= par[k].lower + tol || e.p[k] >= par[k].upper - tol);
   }
   std::vector<int> tmodes(e.mode.begin(), e.mode.begin() + nt);
-  res.elasticity = elasticities(*e.point, sens, tmodes, par, &res.elasticity_range_scaled);
+  const Eigen::MatrixXd ef = elasticities(*e.point, sens, tmodes, par, &res.elasticity_range_scaled);
+  res.elasticity.resize(nr, np);
+  res.elasticity.topRows(nt) = ef;
+  for (int k = 0; k < np; ++k) {
+    const double scale = res.elasticity_range_scaled[k] ? par[k].upper - par[k].lower : e.p[k];
+    if (target_speed) res.elasticity(row_speed, k) = scale / *e.flutter.speed_m_s * e.dflutter_dp(0, k);
+    if (target_ffreq) res.elasticity(row_ffreq, k) = scale / *e.flutter.frequency_hz * e.dflutter_dp(1, k);
+  }
   for (int k = 0; k < np; ++k) {
     const double m = res.elasticity.col(k).cwiseAbs().maxCoeff();
     if (!(m >= 1e-3))
@@ -404,7 +663,8 @@ DesignResult design(ModalEvaluator& ev, const ModelBuilder& build, const DesignP
     std::ostringstream m;
     m << "not reachable within the bounds" << (feasible ? "" : " and constraints") << " from " << res.starts_run
       << " start(s): closest design";
-    for (int i = 0; i < nt; ++i) m << (i ? "," : "") << " " << labels[i] << " " << fmt(res.error_percent[i], 3) << " %";
+    for (int i = 0; i < nr; ++i)
+      m << (i ? "," : "") << " " << rows[i] << " " << fmt(100 * (e.achieved[i] / row_target[i] - 1), 3) << " %";
     if (!feasible) m << ", a constraint violated by " << fmt(violation_of(e), 3) << " (relative)";
     std::vector<std::string> bound;
     for (int k = 0; k < np; ++k)

@@ -513,9 +513,9 @@ aeroelastic::NonlinearOptions nonlinear_options(const LcoInput& L) {
   return no;
 }
 
-aeroelastic::FeWing read_fe_structure(const AeroInput& in) {
-  if (in.structure_model.empty()) throw InputError(in.file.string(), 0, "no [structure] model given");
-  const fem::Model model = read_model(in.structure_model);
+namespace {
+aeroelastic::FeWing fe_structure(const AeroInput& in, const fem::Model& model, const modal::ModalResult* solved,
+                                 const std::string& where) {
   aeroelastic::FeWingOptions o;
   o.flap = in.flap_modes;
   o.lag = in.lag_modes;
@@ -529,16 +529,26 @@ aeroelastic::FeWing read_fe_structure(const AeroInput& in) {
   o.chord_where = SourceRef{in.file.string(), in.structure_chord_line};
   o.beam.stations = in.structure_stations;
   o.modes_where = SourceRef{in.file.string(), in.modes_line};
-  aeroelastic::FeWing fe = aeroelastic::build_fe_wing(model, o);
+  aeroelastic::FeWing fe = solved ? aeroelastic::build_fe_wing(model, o, *solved) : aeroelastic::build_fe_wing(model, o);
   fe.wing.store.aerodynamics = in.wing.store.aerodynamics;
   fe.wing.store.radius = in.wing.store.radius;
   fe.wing.store.length = in.wing.store.length;
   try {
     fe.wing.validate();
   } catch (const std::invalid_argument& e) {
-    throw InputError(in.structure_model, 0, std::string("the equivalent beam of this model is not a usable wing: ") + e.what());
+    throw InputError(where, 0, std::string("the equivalent beam of this model is not a usable wing: ") + e.what());
   }
   return fe;
+}
+}  // namespace
+
+aeroelastic::FeWing read_fe_structure(const AeroInput& in) {
+  if (in.structure_model.empty()) throw InputError(in.file.string(), 0, "no [structure] model given");
+  return fe_structure(in, read_model(in.structure_model), nullptr, in.structure_model);
+}
+
+aeroelastic::FeWing read_fe_structure(const AeroInput& in, const fem::Model& model, const modal::ModalResult& solved) {
+  return fe_structure(in, model, &solved, model.source);
 }
 
 }  // namespace halewing::io

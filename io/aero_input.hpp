@@ -88,6 +88,9 @@ AeroInput read_aero_input(const std::filesystem::path& path);
 // and samples, [structure] damping, modes, chord, stations); the [store] aerodynamics keys are
 // carried over. Mode-count errors point at [modes] (or [structure]) of the AERO.toml.
 aeroelastic::FeWing read_fe_structure(const AeroInput& in);
+// The same for a given model (not [structure] model's file) whose modes are solved already
+// (aeroelastic::build_fe_wing's second form): inverse design's flutter of each design point.
+aeroelastic::FeWing read_fe_structure(const AeroInput& in, const fem::Model& model, const modal::ModalResult& solved);
 
 // The structure an lco run uses, for time marching and harmonic balance alike: the uniform-beam
 // modes of [wing], or the FE model of [structure] (read_fe_structure: solved once, its equivalent

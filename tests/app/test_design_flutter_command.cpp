@@ -1,0 +1,115 @@
+// `halewing design --aero AERO.toml --target flutter=M_S` end to end on the steel strip with the Duke
+// tip store (examples/export/strip_store.toml with examples/flutter/strip_store_fe.toml, flutter
+// 47.4 m/s): a flutter-speed target together with a frequency target (E and one store half free),
+// reached within 2 %, checked by
+// an independent `halewing flutter` of the written designed_aero.toml (the AERO.toml with
+// [structure] model = "designed.toml"; its own FE solve) and by `halewing modes` of designed.toml;
+// design.json's flutter target (name "flutter", unit m/s); report.html names it. Bad input: a flutter
+// target without --aero, an AERO.toml that is missing, malformed or has no [structure] model, a
+// non-positive or non-numeric flutter target, an unknown --flutter-gradient (exit 2, nothing written).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "tests/app/run_halewing.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using halewing::test::run_halewing;
+using halewing::test::scratch_path;
+
+namespace {
+const std::string kModel = HALEWING_SOURCE_DIR "/examples/export/strip_store.toml";
+const std::string kAero = HALEWING_SOURCE_DIR "/examples/flutter/strip_store_fe.toml";
+const std::string kParams = " --param material.steel.E=1.5e11:2.6e11 --param point_mass.1.mass=0.015:0.03";
+
+json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return json::parse(in);
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(DesignFlutterCommand, FlutterTargetReachedAndCheckedByAnIndependentFlutterRun) {
+  const fs::path dir = scratch_path("design-flutter");
+  // Reachable targets: U_F and 1B of a known point (E 2.3e11 Pa, the first store half 17 g instead of
+  // 20.85 g), from --evaluate-only there; the shipped strip is at 47.4 m/s and 2.56 Hz (both must
+  // move: -3 % and +11 %).
+  const auto e = run_halewing("design '" + kModel + "' --aero '" + kAero + "' --target flutter=40 --target 1B=2" +
+                              kParams + " --evaluate-only --start material.steel.E=2.3e11 --start point_mass.1.mass=0.017"
+                              " --out '" + (dir / "truth").string() + "'");
+  ASSERT_EQ(e.status, 0) << e.err;
+  const json truth = read_json(dir / "truth" / "design.json");
+  ASSERT_EQ(truth["targets"][1]["name"], "flutter");
+  const double tf = truth["targets"][0]["achieved"].get<double>(), tu = truth["targets"][1]["achieved"].get<double>();
+  const auto r = run_halewing("design '" + kModel + "' --aero '" + kAero + "' --target flutter=" + std::to_string(tu) +
+                              " --target 1B=" + std::to_string(tf) + " --tolerance 2" + kParams + " --out '" +
+                              (dir / "d").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = read_json(dir / "d" / "design.json");
+  ASSERT_TRUE(j["reached"].get<bool>()) << j["message"];
+  ASSERT_EQ(j["targets"].size(), 2u);
+  const json& ft = j["targets"][1];
+  EXPECT_EQ(ft["name"], "flutter");
+  EXPECT_EQ(ft["unit"], "m/s");
+  EXPECT_NEAR(ft["target"].get<double>(), tu, 1e-4 * tu);
+  const double achieved = ft["achieved"].get<double>();
+  EXPECT_NEAR(achieved / tu, 1.0, 0.02);
+  EXPECT_NE(slurp(dir / "d" / "report.html").find("flutter speed"), std::string::npos);
+  ASSERT_TRUE(fs::exists(dir / "d" / "designed_aero.toml"));
+
+  // Independent: halewing flutter of the written AERO.toml (model = designed.toml, its own FE solve).
+  const auto chk = run_halewing("flutter '" + (dir / "d" / "designed_aero.toml").string() + "' --out '" +
+                                (dir / "check").string() + "'");
+  ASSERT_EQ(chk.status, 0) << chk.err;
+  const double u = read_json(dir / "check" / "flutter.json")["flutter_speed_m_s"].get<double>();
+  EXPECT_NEAR(u / tu, 1.0, 0.02) << "halewing flutter " << u << " m/s, target " << tu;
+  // Same model, same aerodynamics: equal up to the AERO.toml's 0.01 m/s bisection tolerance.
+  EXPECT_NEAR(u, achieved, 0.02 + 1e-6 * u);
+  const auto chm = run_halewing("modes '" + (dir / "d" / "designed.toml").string() + "' --out '" +
+                                (dir / "check-modes").string() + "'");
+  ASSERT_EQ(chm.status, 0) << chm.err;
+  const json cm = read_json(dir / "check-modes" / "modes.json");
+  for (const auto& m : cm["modes"])
+    if (m["label"] == "1B") EXPECT_NEAR(m["frequency_hz"].get<double>() / tf, 1.0, 0.02);
+  fs::remove_all(dir);
+}
+
+TEST(DesignFlutterCommand, BadInputExitsTwoAndWritesNothing) {
+  const fs::path dir = scratch_path("design-flutter-bad");
+  fs::create_directories(dir.parent_path());
+  const fs::path bad = dir.parent_path() / "design-flutter-bad-syntax.toml";
+  { std::ofstream(bad) << "name = \"x\"\n[structure\nmodel = 3\n"; }
+  const fs::path beam = HALEWING_SOURCE_DIR "/examples/flutter/hale_wing.toml";  // [wing], no [structure]
+  const std::string base = "design '" + kModel + "' --out '" + dir.string() + "'" + kParams;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {" --target flutter=40", "needs the aerodynamics: give --aero"},
+      {" --target flutter=40 --aero '" + (dir.parent_path() / "no-such-aero.toml").string() + "'", "no-such-aero.toml"},
+      {" --target flutter=40 --aero '" + bad.string() + "'", "design-flutter-bad-syntax.toml"},
+      {" --target flutter=40 --aero '" + beam.string() + "'", "must take its structure from an FE model"},
+      {" --target flutter=-40 --aero '" + kAero + "'", "must be > 0"},
+      {" --target flutter=fast --aero '" + kAero + "'", "is not a number"},
+      {" --target flutter=40 --aero '" + kAero + "' --flutter-gradient guess", "--flutter-gradient"},
+  };
+  for (const auto& [args, message] : cases) {
+    const auto r = run_halewing(base + args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err << "\nstdout: " << r.out;
+    EXPECT_NE(r.err.find("error: "), std::string::npos) << args << "\n" << r.err << "\nstdout: " << r.out << r.status;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(dir)) << args;
+  }
+  fs::remove(bad);
+}
+
+}  // namespace
