@@ -27,6 +27,10 @@
 #include "io/value_list.hpp"
 #include "io/wing_input.hpp"
 #include "modal/sweep.hpp"
+#ifdef HALEWING_WITH_PETSC
+#include "parallel/mpi_session.hpp"
+#include "parallel/sweep_ranks.hpp"
+#endif
 
 namespace {
 using namespace halewing;
@@ -197,8 +201,23 @@ int run_sweep(const SweepArgs& a) {
     if (workers > 1) app::set_blas_threads(threads);
   };
   settings.on_point = progress;
-  const auto solved = modal::solve_points(
-      grid, [&](const modal::SweepSetting& point) { return io::read_model(a.model, point); }, settings);
+  const modal::ModelBuilder build = [&](const modal::SweepSetting& point) { return io::read_model(a.model, point); };
+  std::vector<modal::SolvedPoint> solved;
+#ifdef HALEWING_WITH_PETSC
+  // Under mpirun the points are dealt out over the ranks (parallel/sweep_ranks.hpp); rank 0 reports
+  // its own share's progress, tracks and writes.
+  if (parallel::started() && parallel::size() > 1) {
+    if (parallel::rank() != 0) {
+      settings.on_start = [](int workers, int threads) { if (workers > 1) app::set_blas_threads(threads); };
+      settings.on_point = nullptr;
+    } else {
+      std::cerr << "halewing sweep: " << total << " points over " << parallel::size() << " MPI ranks\n";
+    }
+    solved = parallel::solve_points_over_ranks(grid, build, settings);
+    if (parallel::rank() != 0) return 0;
+  } else
+#endif
+    solved = modal::solve_points(grid, build, settings);
   modal::track_points(grid, int(axes[0].values.size()), solved, a.modes, res);
   int failed = 0;
   for (const auto& s : solved) failed += !s.ok;
@@ -276,7 +295,15 @@ halewing::app::CommandRegistrar reg("sweep", [](CLI::App& parent) {
   cmd->add_option("--modes", args->modes, "modes per solve (default: [solver] modes)");
   cmd->add_option("--jobs", args->jobs, "parallel solves (default: all cores)");
   cmd->add_option("--title", args->title, "plot title (default: the model name)");
-  cmd->callback([args] { halewing::app::set_exit_code(run_sweep(*args)); });
+  cmd->callback([args] {
+#ifdef HALEWING_WITH_PETSC
+    // MPI only under an MPI launcher: the points are then spread over the ranks.
+    if (halewing::parallel::launched_by_mpi()) halewing::parallel::start();
+    halewing::app::set_exit_code(halewing::parallel::run_command([&] { return run_sweep(*args); }));
+#else
+    halewing::app::set_exit_code(run_sweep(*args));
+#endif
+  });
 });
 
 halewing::app::CommandRegistrar reg_plot("sweep-plot", [](CLI::App& parent) {

@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# PETSc/SLEPc backend benchmark (docs/performance.md, "PETSc/SLEPc backend under MPI"):
+#  1. a refined solid strip (hex8, NX x 8 x 4 bricks; NX = 11200 gives 1.51 M reduced DOFs) with the CHOLMOD path, then --backend petsc on 1 and 2 ranks: wall time
+#     (/usr/bin/time -v), peak memory of the serial process, and the peak memory of each rank
+#     (getrusage in each rank: modes.json backend.peak_rss_mb_per_rank), the largest frequency
+#     difference to CHOLMOD;
+#  2. an 8-point sweep of the strip (examples/strip) threaded (one process, --jobs 2) against
+#     mpirun -np 2.
+# usage: bench/petsc_modes.sh [BIN] [NX] [WORKDIR]     (OpenMPI as root: set OMPI_ALLOW_RUN_AS_ROOT=1
+#        and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 in the environment of this script only)
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+BIN=$(realpath "${1:-$here/build-petsc/bin/halewing}")
+NX=${2:-11200}
+W=${3:-$(mktemp -d)}
+mkdir -p "$W"
+PY=/usr/bin/python3
+echo "workdir $W; $(nproc) cores; load: $(uptime)"
+# The mesh: NX x 8 x 4 hex8 bricks (incompatible modes) of the strip's 0.4508 x 0.0127 m plan, 6.35 mm
+# thick, written here (MSH 4.1; the gmsh CLI is not needed); groups strip (volume), root (face x = 0).
+"$PY" - "$W/solid.msh" "$NX" <<'PYEOF'
+import sys
+path, nx = sys.argv[1], int(sys.argv[2]); ny, nz = 8, 4
+L, b, t = 0.4508, 0.0127, 0.00635
+nid = lambda i, j, k: 1 + i + (nx + 1) * (j + (ny + 1) * k)
+nn, ne, nf = (nx + 1) * (ny + 1) * (nz + 1), nx * ny * nz, ny * nz
+with open(path, "w") as f:
+    f.write('$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$PhysicalNames\n2\n2 1 "root"\n3 2 "strip"\n$EndPhysicalNames\n')
+    f.write(f"$Entities\n0 0 1 1\n1 0 {-b/2} {-t/2} 0 {b/2} {t/2} 1 1 0\n1 0 {-b/2} {-t/2} {L} {b/2} {t/2} 1 2 0\n$EndEntities\n")
+    f.write(f"$Nodes\n1 {nn} 1 {nn}\n3 1 0 {nn}\n")
+    f.write("".join(f"{q}\n" for q in range(1, nn + 1)))
+    for k in range(nz + 1):
+        for j in range(ny + 1):
+            f.write("".join(f"{L*i/nx:.17g} {-b/2 + b*j/ny:.17g} {-t/2 + t*k/nz:.17g}\n" for i in range(nx + 1)))
+    f.write(f"$EndNodes\n$Elements\n2 {ne + nf} 1 {ne + nf}\n2 1 3 {nf}\n")
+    e = 1
+    for k in range(nz):
+        for j in range(ny):
+            f.write(f"{e} {nid(0,j,k)} {nid(0,j+1,k)} {nid(0,j+1,k+1)} {nid(0,j,k+1)}\n"); e += 1
+    f.write(f"3 1 5 {ne}\n")
+    for k in range(nz):
+        for j in range(ny):
+            for i in range(nx):
+                f.write(f"{e} {nid(i,j,k)} {nid(i+1,j,k)} {nid(i+1,j+1,k)} {nid(i,j+1,k)} {nid(i,j,k+1)} {nid(i+1,j,k+1)} {nid(i+1,j+1,k+1)} {nid(i,j+1,k+1)}\n"); e += 1
+    f.write("$EndElements\n")
+PYEOF
+cat > "$W/solid.toml" <<TOML
+name = "solid-strip-$NX"
+[mesh]
+file = "solid.msh"
+[[material]]
+name = "steel"
+E = 200e9
+nu = 0.3
+rho = 7850.0
+[[section]]
+group = "strip"
+kind = "solid"
+material = "steel"
+[[fix]]
+group = "root"
+dofs = "all"
+[solver]
+modes = 10
+TOML
+
+timed() {  # timed NAME CMD...: wall s and peak RSS MB of the command (GNU time)
+  local name=$1; shift
+  /usr/bin/time -v "$@" > "$W/$name.out" 2> "$W/$name.err" || { echo "$name failed:"; tail -5 "$W/$name.err"; return 1; }
+  local wall rss
+  wall=$(grep "Elapsed (wall clock)" "$W/$name.err" | awk '{print $NF}')
+  rss=$(grep "Maximum resident set size" "$W/$name.err" | awk '{print $NF}')
+  echo "$name: wall $wall, peak RSS of the largest process $((rss / 1024)) MB; load $(cut -d' ' -f1-3 /proc/loadavg)"
+}
+timed cholmod "$BIN" modes "$W/solid.toml" --out "$W/cholmod"
+timed petsc1 mpirun -np 1 "$BIN" modes "$W/solid.toml" --backend petsc --out "$W/petsc1"
+timed petsc2 mpirun -np 2 "$BIN" modes "$W/solid.toml" --backend petsc --out "$W/petsc2"
+"$PY" - "$W" <<'PYEOF'
+import json, sys
+w = sys.argv[1]
+ref = json.load(open(f"{w}/cholmod/modes.json"))
+print(f"DOFs {ref['mesh']['dofs']}, nodes {ref['mesh']['nodes']}, elements {ref['mesh']['elements']}")
+print("cholmod timing", ref["timing_s"])
+for d in ("petsc1", "petsc2"):
+    j = json.load(open(f"{w}/{d}/modes.json"))
+    diff = max(abs(a["frequency_hz"] - b["frequency_hz"]) / a["frequency_hz"] for a, b in zip(ref["modes"], j["modes"]))
+    res = max(m["relative_residual"] for m in j["modes"])
+    b = j["backend"]
+    print(f"{d}: ranks {b['ranks']}, rows {b['rows_per_rank']}, peak RSS per rank (MB) "
+          f"{[round(x) for x in b['peak_rss_mb_per_rank']]}, timing {j['timing_s']}, "
+          f"max |df|/f vs cholmod {diff:.2e}, max residual {res:.2e}")
+PYEOF
+
+# Sweep: 8 points of the strip, threaded against 2 ranks.
+S="$here/examples/strip/strip.toml"
+timed sweep_threaded "$BIN" sweep "$S" --set material.steel.E=180e9:5e9:215e9 --jobs 2 --out "$W/sweep_threaded"
+timed sweep_mpi2 mpirun -np 2 "$BIN" sweep "$S" --set material.steel.E=180e9:5e9:215e9 --out "$W/sweep_mpi2"
+echo "load at the end: $(uptime)"
