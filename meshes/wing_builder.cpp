@@ -128,10 +128,14 @@ void add_interfaces(const WingParams& p, const Detachment& d, const std::string&
   };
   if (p.with_balsa) {
     std::vector<fem::ElementFace> faces = fem::slot_faces(mesh, fem::group_elements(mesh, "balsa"), hb, ht);
-    // A notch fill that reaches the root or the tip (contiguous notches) has its end faces in the slot
-    // box, but the spar ends there too: faces in the planes x = 0 and x = L are no interface.
+    // A notch fill that reaches the root, the tip or a rib station (contiguous notches) has faces there
+    // in the slot box, but no spar beside them (the spar is notched on both sides or ends): faces in
+    // the planes x = 0, x = L and x = x_k are no interface (with notches that leave the spar full
+    // width at these planes there are none).
+    std::vector<double> planes = make_layout(p).rib_x;
+    planes.push_back(0.0);
     std::erase_if(faces, [&](const fem::ElementFace& f) {
-      for (double xe : {0.0, p.span}) {
+      for (double xe : planes) {
         bool all = true;
         for (int n : f.nodes) all &= std::abs(mesh.nodes[n].x() - xe) < 1e-9 * p.span;
         if (all) return true;

@@ -215,3 +215,18 @@ TEST(WingLayoutKeys, ReleasingConstraintsLowersEveryFrequency) {
   EXPECT_GT(largest_points, 1e-3);
   EXPECT_GT(largest_bays, 1e-3);
 }
+
+// Contiguous notches (the whole span notched) in the full wing: the notch fills meet the root, the tip
+// and every rib station with faces inside the slot box that have no spar beside them; they must not be
+// tied to the spar (the shell-spar tie refused the model: "balsa_spar is 0.003175 m from spar"). The
+// model solves (its first frequency is printed beside the default layout's).
+TEST(WingLayoutKeys, ContiguousNotchesInTheFullWingSolve) {
+  meshes::WingParams p = coarse_wing();
+  p.with_store = false;
+  const double f_default = modal::run_modal(meshes::build_wing_model(p), 4).frequencies_hz[0];
+  p.notch_length = p.span / p.rib_count;
+  double f_full = 0;
+  ASSERT_NO_THROW(f_full = modal::run_modal(meshes::build_wing_model(p), 4).frequencies_hz[0]);
+  EXPECT_GT(f_full, 0.0);
+  std::printf("f1 default layout %.4f Hz, whole span notched %.4f Hz\n", f_default, f_full);
+}
