@@ -562,6 +562,8 @@ void finish(const SpMat& K, const SpMat& M, double sigma, EigenResult& r,
 
 }  // namespace
 
+Eigen::MatrixXd symmetric_lower_product(const SpMat& A, const Eigen::MatrixXd& X) { return sym_lower_times(A, X); }
+
 EigenResult solve_dense(const SpMat& K, const SpMat& M, int modes) {
   const auto t0 = Clock::now();
   const SpMat Kfull = SpMat(K.selfadjointView<Eigen::Lower>());

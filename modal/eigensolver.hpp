@@ -107,6 +107,11 @@ inline bool is_zero_eigenvalue(double lambda, double roundoff_level, double sigm
 EigenResult solve_lowest_modes(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M,
                                const EigenSettings& settings);
 
+// A X for a symmetric A stored as its lower triangle and a block X: A is read once for all columns
+// (Eigen's selfadjointView product reads it once per column), in OpenMP threads. What the block
+// method, the refinement and the residual checks multiply with.
+Eigen::MatrixXd symmetric_lower_product(const Eigen::SparseMatrix<double>& A, const Eigen::MatrixXd& X);
+
 // Dense reference solve of the same problem (lower triangles), for tests and tiny systems.
 EigenResult solve_dense(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M, int modes);
 

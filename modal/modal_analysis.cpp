@@ -5,7 +5,9 @@
 
 namespace halewing::modal {
 
-ModalResult run_modal(const fem::Model& model, int modes) {
+ModalResult run_modal(const fem::Model& model, int modes) { return run_modal(model, modes, nullptr); }
+
+ModalResult run_modal(const fem::Model& model, int modes, const std::shared_ptr<SymbolicReuse>& symbolic) {
   ModalResult r;
   r.system = fem::assemble(model);
   r.assembly_seconds = r.system.assembly_seconds;
@@ -19,6 +21,7 @@ ModalResult run_modal(const fem::Model& model, int modes) {
   s.tolerance = model.solver.tolerance;
   s.subspace = model.solver.lanczos_vectors;
   s.profile = model.solver.profile;
+  s.symbolic = symbolic;
   const std::string& o = model.solver.ordering;
   if (o == "metis") s.ordering = Ordering::Metis;
   else if (o == "amd") s.ordering = Ordering::Amd;

@@ -1,5 +1,6 @@
 #pragma once
 // The modal solve of a Model: assemble, shift-invert eigensolve, expand to the full DOF set.
+#include <memory>
 #include <vector>
 
 #include "fem/assembly.hpp"
@@ -26,5 +27,10 @@ struct ModalResult {
 // Uses model.solver (modes, shift, tolerance) unless `modes` > 0 overrides the count.
 // InputError: more modes than free DOFs (at the [solver] table); SolverError: singular model.
 ModalResult run_modal(const fem::Model& model, int modes = 0);
+
+// The same, with the symbolic factorization kept in `symbolic` between calls whose K - sigma M has
+// the same sparsity pattern (a sweep over values: materials, thicknesses, point masses, the shift;
+// modal::SymbolicReuse). Results equal those of run_modal(model, modes).
+ModalResult run_modal(const fem::Model& model, int modes, const std::shared_ptr<SymbolicReuse>& symbolic);
 
 }  // namespace halewing::modal

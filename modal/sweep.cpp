@@ -63,6 +63,9 @@ std::vector<SolvedPoint> solve_points(const std::vector<SweepSetting>& grid, con
   std::vector<SolvedPoint> solved(total);
   std::atomic<int> next{0}, done{0}, failed{0};
   std::mutex report;
+  // Points whose K - sigma M keeps its pattern (value keys: materials, thicknesses, masses, the shift)
+  // share one ordering and symbolic analysis; a key that changes the mesh analyses anew.
+  const auto symbolic = std::make_shared<SymbolicReuse>();
   auto work = [&] {
     omp_set_num_threads(omp_threads);
     for (int i; (i = next++) < total;) {
@@ -70,7 +73,7 @@ std::vector<SolvedPoint> solve_points(const std::vector<SweepSetting>& grid, con
       const auto ts = std::chrono::steady_clock::now();
       try {
         const fem::Model model = build(grid[i]);
-        const ModalResult r = run_modal(model, settings.modes);
+        const ModalResult r = run_modal(model, settings.modes, symbolic);
         s.f = r.frequencies_hz;
         s.ids = identify_modes(model.mesh, r);
         s.ok = true;

@@ -153,7 +153,7 @@ namespace {
 // value is an exactly degenerate eigenspace, and on a diagonal pencil every Lanczos vector keeps the
 // start vector's direction inside it up to round-off: the case a one-vector Krylov method misses.
 EigenResult solve_diagonal(const std::vector<double>& values, int modes, bool check,
-                           const Eigen::VectorXd& start = {}) {
+                           const Eigen::VectorXd& start = {}, EigenMethod method = EigenMethod::Block) {
   const int n = int(values.size());
   SpMat K(n, n), M(n, n);
   std::vector<Eigen::Triplet<double>> tk, tm;
@@ -168,6 +168,7 @@ EigenResult solve_diagonal(const std::vector<double>& values, int modes, bool ch
   s.sigma = -1.0;
   s.completeness_check = check;
   s.start_vector = start;
+  s.method = method;
   return solve_lowest_modes(K, M, s);
 }
 }  // namespace
@@ -183,11 +184,13 @@ TEST(Eigensolver, DegenerateEigenspacesAreReturnedWhole) {
   std::vector<double> values = sorted;
   std::mt19937 rng(7);
   std::shuffle(values.begin(), values.end(), rng);
-  const EigenResult r = solve_diagonal(values, 12, true);
-  ASSERT_EQ(r.eigenvalues.size(), 12);
-  for (int k = 0; k < 12; ++k) EXPECT_NEAR(r.eigenvalues(k) / sorted[k], 1.0, 1e-10) << "mode " << k + 1;
-  EXPECT_LT(r.orthogonality_error, 1e-10);
-  for (int k = 0; k < 12; ++k) EXPECT_LT(r.residuals(k), 1e-8);
+  for (const EigenMethod method : {EigenMethod::Block, EigenMethod::Spectra}) {
+    const EigenResult r = solve_diagonal(values, 12, true, {}, method);
+    ASSERT_EQ(r.eigenvalues.size(), 12);
+    for (int k = 0; k < 12; ++k) EXPECT_NEAR(r.eigenvalues(k) / sorted[k], 1.0, 1e-10) << "mode " << k + 1;
+    EXPECT_LT(r.orthogonality_error, 1e-10);
+    for (int k = 0; k < 12; ++k) EXPECT_LT(r.residuals(k), 1e-8);
+  }
 }
 
 // The case the completeness check exists for, made deterministic: a start vector with no component
@@ -200,15 +203,20 @@ TEST(Eigensolver, MemberInvisibleToLanczosIsRecoveredByTheCompletenessCheck) {
   values[11] = values[10];
   Eigen::VectorXd start = Eigen::VectorXd::Ones(400);
   start(11) = 0.0;
-  const EigenResult without = solve_diagonal(values, 12, false, start);
+  // Block (the default): every start column is zero at DOF 11 (EigenSettings::start_vector); Spectra:
+  // its one start vector is. Both must recover the member through their completeness check.
+  for (const EigenMethod method : {EigenMethod::Block, EigenMethod::Spectra}) {
+  SCOPED_TRACE(method == EigenMethod::Block ? "block" : "Spectra");
+  const EigenResult without = solve_diagonal(values, 12, false, start, method);
   ASSERT_EQ(without.eigenvalues.size(), 12);
   EXPECT_NEAR(without.eigenvalues(11) / values[12], 1.0, 1e-10) << "the member is invisible without the check";
   EXPECT_EQ(without.modes_recovered, 0);
-  const EigenResult with = solve_diagonal(values, 12, true, start);
+  const EigenResult with = solve_diagonal(values, 12, true, start, method);
   ASSERT_EQ(with.eigenvalues.size(), 12);
   for (int k = 0; k < 12; ++k) EXPECT_NEAR(with.eigenvalues(k) / values[k], 1.0, 1e-10) << "mode " << k + 1;
   EXPECT_EQ(with.modes_recovered, 1);
   EXPECT_NEAR(std::abs(with.vectors.col(10).squaredNorm() - 1), 0.0, 1e-10);
   EXPECT_NEAR(with.vectors.block(10, 10, 2, 2).cwiseAbs2().sum(), 2.0, 1e-8);  // the pair spans DOFs 10, 11
   EXPECT_LT(with.orthogonality_error, 1e-10);
+  }
 }
