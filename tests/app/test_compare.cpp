@@ -13,20 +13,19 @@
 #include <sstream>
 #include <string>
 
+#include "tests/app/run_halewing.hpp"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-const std::string kBin = HALEWING_BINARY_DIR "/bin/halewing";
 const std::string kStrip = HALEWING_SOURCE_DIR "/examples/strip/strip.toml";
 using halewing::test::slurp;
 }  // namespace
 
 TEST(Compare, UniformStripAgreesWithBeamTheory) {
-  const fs::path out = fs::temp_directory_path() / ("halewing-test-compare-" + std::to_string(::getpid()));
-  fs::remove_all(out);
-  const int s = std::system((kBin + " compare " + kStrip + " --out " + out.string() + " > /dev/null 2>&1").c_str());
-  ASSERT_EQ(WEXITSTATUS(s), 0);
+  const fs::path out = halewing::test::scratch_path("compare");
+  ASSERT_EQ(halewing::test::halewing_status("compare " + kStrip + " --out " + out.string()), 0);
   const json j = json::parse(slurp(out / "compare.json"));
   EXPECT_EQ(j["name"], "strip");
   EXPECT_EQ(j["stations"], 18);
@@ -50,11 +49,8 @@ TEST(Compare, UniformStripAgreesWithBeamTheory) {
 }
 
 TEST(Compare, MissingModelIsAnInputError) {
-  const fs::path out = fs::temp_directory_path() / ("halewing-test-compare-bad-" + std::to_string(::getpid()));
-  fs::remove_all(out);
-  const int s = std::system(
-      (kBin + " compare /nonexistent/model.toml --out " + out.string() + " > /dev/null 2>&1").c_str());
-  EXPECT_EQ(WEXITSTATUS(s), 2);
+  const fs::path out = halewing::test::scratch_path("compare-bad");
+  EXPECT_EQ(halewing::test::halewing_status("compare /nonexistent/model.toml --out " + out.string()), 2);
   EXPECT_FALSE(fs::exists(out));
 }
 
@@ -71,10 +67,9 @@ TEST(Compare, BeamTheoryUsesTheSteelOfTheModel) {
                                       "[[material]]\nname = \"steel\"\nE = 100e9\n"
                                       "[mesh_controls]\norder = 1\nspan_size = 0.01\nwidth_elements = 2\n"
                                       "[solver]\nmodes = 6\n";
-  const int s = std::system((kBin + " compare " + (dir / "spar.toml").string() + " --no-table --out " +
-                             (dir / "out").string() + " > /dev/null 2>&1")
-                                .c_str());
-  ASSERT_EQ(WEXITSTATUS(s), 0);
+  ASSERT_EQ(halewing::test::halewing_status("compare " + (dir / "spar.toml").string() + " --no-table --out " +
+                                            (dir / "out").string()),
+            0);
   const json j = json::parse(slurp(dir / "out" / "compare.json"));
   const double E = 100e9, b = 0.0127, t = 0.00127, L = 0.4508;
   bool checked = false;

@@ -17,13 +17,13 @@
 #include <vector>
 
 #include "tests/app/file_text.hpp"
+#include "tests/app/run_halewing.hpp"
 #include "io/calculix_export.hpp"
 #include "meshes/gmsh_io.hpp"
 
 namespace fs = std::filesystem;
 namespace {
 
-const std::string kBin = HALEWING_BINARY_DIR "/bin/halewing";
 const std::string kStrip = HALEWING_SOURCE_DIR "/examples/strip/strip.toml";
 
 fs::path temp_dir() {
@@ -33,11 +33,12 @@ fs::path temp_dir() {
   return d;
 }
 
-int run(const std::string& cmd) { return WEXITSTATUS(std::system(cmd.c_str())); }
+// Shell commands other than halewing (ccx, command -v).
+int shell(const std::string& cmd) { return WEXITSTATUS(std::system(cmd.c_str())); }
 
 // The CalculiX cross-checks skip on a machine without ccx but fail in CI (the environment
 // variable CI set and not "false", as CI services set it): there a missing ccx must not pass.
-bool ccx_on_path() { return run("command -v ccx > /dev/null 2>&1") == 0; }
+bool ccx_on_path() { return shell("command -v ccx > /dev/null 2>&1") == 0; }
 bool in_ci() {
   const char* ci = std::getenv("CI");
   return ci && *ci && std::string(ci) != "false" && std::string(ci) != "0";
@@ -103,7 +104,7 @@ std::vector<double> ccx_frequencies(const fs::path& dat) {
 TEST(Convert, StripDeckHasTheMeshSectionsAndSupports) {
   const fs::path dir = temp_dir();
   const fs::path inp = dir / "strip.inp";
-  ASSERT_EQ(run(kBin + " convert " + kStrip + " --to calculix --out " + inp.string() + " > /dev/null"), 0);
+  ASSERT_EQ(halewing::test::halewing_status("convert " + kStrip + " --to calculix --out " + inp.string()), 0);
   const auto blocks = parse_deck(inp);
   int nodes = 0, s8r = 0;
   std::map<std::string, std::vector<std::string>> nsets;
@@ -132,7 +133,7 @@ TEST(Convert, StripDeckHasTheMeshSectionsAndSupports) {
 
 TEST(Convert, BadTargetIsAnInputError) {
   const fs::path dir = temp_dir();
-  EXPECT_EQ(run(kBin + " convert " + kStrip + " --to abaqus --out " + (dir / "x.inp").string() + " 2> /dev/null"), 2);
+  EXPECT_EQ(halewing::test::halewing_status("convert " + kStrip + " --to abaqus --out " + (dir / "x.inp").string()), 2);
   EXPECT_FALSE(fs::exists(dir / "x.inp"));
   fs::remove_all(dir);
 }
@@ -198,11 +199,11 @@ TEST(Convert, CalculixAgreesWithHalewingOnTheStrip) {
     GTEST_SKIP() << "ccx is not on PATH";
   }
   const fs::path dir = temp_dir();
-  ASSERT_EQ(run(kBin + " convert " + kStrip + " --modes 5 --out " + (dir / "strip.inp").string() + " > /dev/null"), 0);
-  ASSERT_EQ(run("cd " + dir.string() + " && OMP_NUM_THREADS=1 ccx -i strip > ccx.log 2>&1"), 0);
+  ASSERT_EQ(halewing::test::halewing_status("convert " + kStrip + " --modes 5 --out " + (dir / "strip.inp").string()), 0);
+  ASSERT_EQ(shell("cd " + dir.string() + " && OMP_NUM_THREADS=1 ccx -i strip > ccx.log 2>&1"), 0);
   const std::vector<double> fc = ccx_frequencies(dir / "strip.dat");
   ASSERT_GE(fc.size(), 5u);
-  ASSERT_EQ(run(kBin + " modes " + kStrip + " --modes 5 --out " + (dir / "modes").string() + " > /dev/null 2>&1"), 0);
+  ASSERT_EQ(halewing::test::halewing_status("modes " + kStrip + " --modes 5 --out " + (dir / "modes").string()), 0);
   const auto j = nlohmann::json::parse(slurp(dir / "modes" / "modes.json"));
   ASSERT_GE(j["modes"].size(), 5u);
   for (int k = 0; k < 5; ++k) {
@@ -250,15 +251,14 @@ TEST(Convert, OrthotropicStripAgreesWithCalculix) {
          "[[section]]\ngroup = \"strip\"\nkind = \"solid\"\nmaterial = \"balsa\"\n"
          "[[fix]]\ngroup = \"root\"\ndofs = \"all\"\n[solver]\nmodes = 6\n";
   }
-  ASSERT_EQ(run(kBin + " convert " + (dir / "s.toml").string() + " --to calculix --modes 6 --out " +
-                (dir / "s.inp").string() + " > /dev/null"),
+  ASSERT_EQ(halewing::test::halewing_status("convert " + (dir / "s.toml").string() + " --to calculix --modes 6 --out " +
+                (dir / "s.inp").string()),
             0);
   ASSERT_NE(slurp(dir / "s.inp").find("ENGINEERING CONSTANTS"), std::string::npos);
-  ASSERT_EQ(run("cd " + dir.string() + " && OMP_NUM_THREADS=1 ccx -i s > ccx.log 2>&1"), 0);
+  ASSERT_EQ(shell("cd " + dir.string() + " && OMP_NUM_THREADS=1 ccx -i s > ccx.log 2>&1"), 0);
   const std::vector<double> fc = ccx_frequencies(dir / "s.dat");
   ASSERT_GE(fc.size(), 6u);
-  ASSERT_EQ(run(kBin + " modes " + (dir / "s.toml").string() + " --out " + (dir / "modes").string() +
-                " > /dev/null 2>&1"),
+  ASSERT_EQ(halewing::test::halewing_status("modes " + (dir / "s.toml").string() + " --out " + (dir / "modes").string()),
             0);
   const auto j = nlohmann::json::parse(slurp(dir / "modes" / "modes.json"));
   ASSERT_GE(j["modes"].size(), 6u);

@@ -12,6 +12,8 @@
 #include "fem/errors.hpp"
 #include "io/toml_util.hpp"
 
+#include "tests/app/run_halewing.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -68,12 +70,11 @@ TEST(DottedKeys, UnknownEntryIsAnInputErrorWithItsLine) {
 // End to end through `halewing sweep`: with nu fixed, K scales with E and M does not, so every
 // frequency of the strip scales exactly as sqrt(E): 100 GPa against 200 GPa gives 1/sqrt(2).
 TEST(DottedKeys, SweepOverAMaterialByNameScalesFrequenciesAsSqrtE) {
-  const fs::path out = fs::temp_directory_path() / ("halewing-test-dotted-" + std::to_string(::getpid()));
-  fs::remove_all(out);
-  const std::string cmd = std::string(HALEWING_BINARY_DIR) + "/bin/halewing sweep " + HALEWING_SOURCE_DIR +
-                          "/examples/strip/strip.toml --set material.steel.E=100e9,200e9 --out " + out.string() +
-                          " > /dev/null 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const fs::path out = halewing::test::scratch_path("dotted");
+  ASSERT_EQ(halewing::test::halewing_status(std::string("sweep ") + HALEWING_SOURCE_DIR +
+                                            "/examples/strip/strip.toml --set material.steel.E=100e9,200e9 --out " +
+                                            out.string()),
+            0);
   std::ifstream in(out / "sweep.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   ASSERT_EQ(j["points"].size(), 2u);

@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/app/file_text.hpp"
+#include "tests/app/run_halewing.hpp"
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -32,7 +33,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kBinary = HALEWING_BINARY_DIR "/bin/halewing";
 
 using halewing::test::slurp;
 
@@ -87,20 +87,11 @@ std::string model_text(const std::string& solver_extra) {
          "[solver]\nmodes = 4\n" + solver_extra;
 }
 
-struct RunResult {
-  int status = -1;  // exit status, or 128 + signal
-  std::string err;
-};
+using halewing::test::RunResult;
 
 RunResult run_modes(const fs::path& dir, const std::string& solver_extra) {
   std::ofstream(dir / "model.toml") << model_text(solver_extra);
-  const std::string cmd = "cd '" + dir.string() + "' && '" + kBinary +
-                          "' modes model.toml --out result >stdout.txt 2>stderr.txt";
-  const int w = std::system(cmd.c_str());
-  RunResult r;
-  r.status = WIFEXITED(w) ? WEXITSTATUS(w) : 128 + WTERMSIG(w);
-  r.err = slurp(dir / "stderr.txt");
-  return r;
+  return halewing::test::run_halewing_in(dir, "modes model.toml --out result", dir / "std");
 }
 
 const char* kBadShift = "shift_hz = 1e5\n";
@@ -134,7 +125,7 @@ TEST(ExitStatusInternal, LanczosThatCannotConvergeExitsThreeWithoutOutput) {
   // No staging leftovers next to the target either.
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string n = e.path().filename().string();
-    EXPECT_TRUE(n == "model.toml" || n == "strip.msh" || n == "stdout.txt" || n == "stderr.txt") << "left behind: " << n;
+    EXPECT_TRUE(n == "model.toml" || n == "strip.msh" || n == "std.stdout" || n == "std.stderr") << "left behind: " << n;
   }
   fs::remove_all(dir);
 }

@@ -9,32 +9,16 @@
 #include <sstream>
 
 
+#include "tests/app/run_halewing.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
-const std::string kBinary = std::string(HALEWING_BINARY_DIR) + "/bin/halewing";
 const std::string kExamples = std::string(HALEWING_SOURCE_DIR) + "/examples/flutter";
 
-struct RunResult {
-  int status;
-  std::string err;
-};
-RunResult run(const std::string& args, const fs::path& dir) {
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd = kBinary + " " + args + " > " + (dir / "stdout.txt").string() + " 2> " + err.string();
-  const int rc = std::system(cmd.c_str());
-  std::ifstream f(err);
-  std::stringstream s;
-  s << f.rdbuf();
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, s.str()};
-}
+using halewing::test::RunResult;
+RunResult run(const std::string& args, const fs::path& dir) { return halewing::test::run_halewing(args, dir / "run"); }
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::path(HALEWING_BINARY_DIR) / "test-output" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 std::string example_text() {
   std::ifstream f(kExamples + "/hale_wing.toml");
@@ -66,7 +50,7 @@ int line_of(const fs::path& file, const std::string& needle) {
 // The HALE wing example: flutter.json carries the contract's fields, the flutter speed is within
 // 10 % of the measured 33.5 m/s (dissertation 34.5 m/s) from 2B/1T coalescence, V-g data exist.
 TEST(FlutterCommand, HaleWingExample) {
-  const fs::path dir = fresh_dir("flutter-hale");
+  const fs::path dir = halewing::test::output_dir("flutter-hale");
   const fs::path out = dir / "result";
   const RunResult r = run("flutter " + kExamples + "/hale_wing.toml --out " + out.string(), dir);
   ASSERT_EQ(r.status, 0) << r.err;
@@ -85,7 +69,7 @@ TEST(FlutterCommand, HaleWingExample) {
 }
 
 TEST(FlutterCommand, TypicalSectionExample) {
-  const fs::path dir = fresh_dir("flutter-ts");
+  const fs::path dir = halewing::test::output_dir("flutter-ts");
   const RunResult r = run("flutter " + kExamples + "/typical_section.toml --out " + (dir / "r").string(), dir);
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream f(dir / "r" / "flutter.json");
@@ -109,7 +93,7 @@ TEST(FlutterCommand, BadInputIsExit2WithFileAndLineAndNoOutput) {
   };
   int k = 0;
   for (const auto& c : cases) {
-    const fs::path dir = fresh_dir("flutter-bad-" + std::to_string(k++));
+    const fs::path dir = halewing::test::output_dir("flutter-bad-" + std::to_string(k++));
     const fs::path file = variant(dir, c.from, c.to);
     const fs::path out = dir / "result";
     const RunResult r = run("flutter " + file.string() + " --out " + out.string(), dir);
@@ -127,7 +111,7 @@ TEST(FlutterCommand, BadInputIsExit2WithFileAndLineAndNoOutput) {
 TEST(FlutterCommand, OneraDataFilesMatchBuiltInSets) {
   const std::string data = std::string(HALEWING_SOURCE_DIR) + "/aeroelastic/data/onera/";
   for (const std::string name : {"tang-dowell-2001", "petot-naca0012", "theodorsen-jones"}) {
-    const fs::path d1 = fresh_dir("flutter-set-" + name + "-builtin"), d2 = fresh_dir("flutter-set-" + name + "-file");
+    const fs::path d1 = halewing::test::output_dir("flutter-set-" + name + "-builtin"), d2 = halewing::test::output_dir("flutter-set-" + name + "-file");
     const fs::path f1 = variant(d1, "onera_coefficients = \"tang-dowell-2001\"", "onera_coefficients = \"" + name + "\"");
     const fs::path f2 = variant(d2, "onera_coefficients = \"tang-dowell-2001\"", "onera_coefficients = \"" + data + name + ".toml\"");
     ASSERT_EQ(run("flutter " + f1.string() + " --out " + (d1 / "r").string(), d1).status, 0);

@@ -15,31 +15,18 @@
 #include "file_text.hpp"
 #include "io/aero_input.hpp"
 
+#include "tests/app/run_halewing.hpp"
+
 namespace fs = std::filesystem;
 using halewing::test::slurp;
 using nlohmann::json;
 
 namespace {
-const std::string kBinary = std::string(HALEWING_BINARY_DIR) + "/bin/halewing";
 const fs::path kExamples = fs::path(HALEWING_SOURCE_DIR) / "examples";
 
-struct RunResult {
-  int status;
-  std::string err;
-};
-RunResult run(const std::string& args, const fs::path& dir) {
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd = kBinary + " " + args + " > " + (dir / "stdout.txt").string() + " 2> " + err.string();
-  const int rc = std::system(cmd.c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(err)};
-}
+using halewing::test::RunResult;
+RunResult run(const std::string& args, const fs::path& dir) { return halewing::test::run_halewing(args, dir / "run"); }
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::path(HALEWING_BINARY_DIR) / "test-output" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 // A harmonic pitch run (1 deg amplitude about the quarter chord, quasi-steady C_L = 2 pi alpha),
 // `per_cycle` samples per cycle; `edit` may spoil one row.
@@ -80,7 +67,7 @@ double flutter_speed(const fs::path& dir, const std::string& aero_lines) {
 // The C(k) example: identified.json has the contract's fields, the coefficient file is what
 // [aero] onera_coefficients reads, and `flutter` with it lands within 0.5 % of Theodorsen's p-k.
 TEST(IdentifyCommand, TheodorsenExampleFeedsFlutter) {
-  const fs::path dir = fresh_dir("identify-ck");
+  const fs::path dir = halewing::test::output_dir("identify-ck");
   const auto r = run("identify " + (kExamples / "identify" / "theodorsen-ck" / "DATA.toml").string() + " --out " +
                          (dir / "out").string(),
                      dir);
@@ -106,7 +93,7 @@ TEST(IdentifyCommand, TheodorsenExampleFeedsFlutter) {
 // The synthetic Petot example: every linear coefficient within 2 % of the set or flagged, the
 // squared r form chosen for data made with it, loops plotted for every run.
 TEST(IdentifyCommand, PetotExample) {
-  const fs::path dir = fresh_dir("identify-petot");
+  const fs::path dir = halewing::test::output_dir("identify-petot");
   const auto r = run("identify " + (kExamples / "identify" / "petot-synthetic" / "DATA.toml").string() + " --out " +
                          (dir / "out").string(),
                      dir);
@@ -151,7 +138,7 @@ TEST(IdentifyCommand, BadInputWritesNothing) {
       {"no-convergence", "max_iterations = 1\n", 60, -1, "", "", "did not converge", 3},
   };
   for (const auto& c : cases) {
-    const fs::path dir = fresh_dir("identify-bad-" + c.name);
+    const fs::path dir = halewing::test::output_dir("identify-bad-" + c.name);
     write_data(dir, c.extra);
     write_run(dir / "run.csv", c.per_cycle, c.bad_row, c.bad_text);
     const auto r = run("identify " + (dir / "DATA.toml").string() + " --out " + (dir / "out").string(), dir);

@@ -13,23 +13,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/app/run_halewing.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
-const std::string kBinary = std::string(HALEWING_BINARY_DIR) + "/bin/halewing";
 const std::string kExample = std::string(HALEWING_SOURCE_DIR) + "/examples/lco/hale_wing_lco.toml";
 
-int run(const std::string& args, const fs::path& dir) {
-  const std::string cmd = kBinary + " " + args + " > " + (dir / "stdout.txt").string() + " 2> " + (dir / "stderr.txt").string();
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::path(HALEWING_BINARY_DIR) / "test-output" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+int run(const std::string& args, const fs::path& dir) { return halewing::test::run_halewing(args, dir / "run").status; }
 std::string text_of(const fs::path& p) {
   std::ifstream f(p);
   std::stringstream s;
@@ -63,9 +54,9 @@ std::array<std::string, 4> first_fields(const std::string& line) {
 }  // namespace
 
 TEST(LcoCommand, WritesTheBifurcationContract) {
-  const fs::path dir = fresh_dir("lco-command");
+  const fs::path dir = halewing::test::output_dir("lco-command");
   const fs::path in = variant(dir, kShort);
-  ASSERT_EQ(run("lco " + in.string() + " --out " + (dir / "out").string(), dir), 0) << text_of(dir / "stderr.txt");
+  ASSERT_EQ(run("lco " + in.string() + " --out " + (dir / "out").string(), dir), 0) << text_of(dir / "run.stderr");
   std::ifstream csv(dir / "out" / "bifurcation.csv");
   std::string header;
   std::getline(csv, header);
@@ -105,7 +96,7 @@ TEST(LcoCommand, WritesTheBifurcationContract) {
   EXPECT_EQ(at_31, 1);
   for (const char* f : {"bifurcation.png", "bifurcation.svg", "timeseries.csv", "spectrum.csv", "timeseries.png", "spectrum.png"})
     EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
-  EXPECT_NE(text_of(dir / "stderr.txt").find("lco up"), std::string::npos);  // progress
+  EXPECT_NE(text_of(dir / "run.stderr").find("lco up"), std::string::npos);  // progress
 }
 
 TEST(LcoCommand, BadInputExitsWithTwoAndWritesNothing) {
@@ -120,11 +111,11 @@ TEST(LcoCommand, BadInputExitsWithTwoAndWritesNothing) {
   };
   int k = 0;
   for (const auto& edits : bad) {
-    const fs::path dir = fresh_dir("lco-bad-" + std::to_string(k++));
+    const fs::path dir = halewing::test::output_dir("lco-bad-" + std::to_string(k++));
     const fs::path in = variant(dir, edits);
     EXPECT_EQ(run("lco " + in.string() + " --out " + (dir / "out").string(), dir), 2) << edits[0].second;
     EXPECT_FALSE(fs::exists(dir / "out")) << edits[0].second;
-    EXPECT_NE(text_of(dir / "stderr.txt").find("AERO.toml"), std::string::npos) << text_of(dir / "stderr.txt");  // names the file
+    EXPECT_NE(text_of(dir / "run.stderr").find("AERO.toml"), std::string::npos) << text_of(dir / "run.stderr");  // names the file
   }
 }
 
@@ -155,9 +146,9 @@ TEST(LcoCommand, ExampleStepMatchesTheSmallStep) {
   for (int k = 0; k < 2; ++k) {
     auto edits = common;
     if (k == 1) edits.push_back({"dt = 2e-3", "dt = 5e-4"});
-    const fs::path dir = fresh_dir(k == 0 ? "lco-example-step" : "lco-small-step");
+    const fs::path dir = halewing::test::output_dir(k == 0 ? "lco-example-step" : "lco-small-step");
     const fs::path in = variant(dir, edits);
-    ASSERT_EQ(run("lco " + in.string() + " --out " + (dir / "out").string() + " --quiet", dir), 0) << text_of(dir / "stderr.txt");
+    ASSERT_EQ(run("lco " + in.string() + " --out " + (dir / "out").string() + " --quiet", dir), 0) << text_of(dir / "run.stderr");
     rms[k] = rms_of(dir / "out" / "bifurcation.csv");
   }
   ASSERT_EQ(rms[0].size(), 2u);
@@ -170,11 +161,11 @@ namespace {
 // The option keys reach the model and the sweep: lco.json records what was run (before, the reader
 // accepted them and the command dropped them).
 TEST(LcoCommand, OptionKeysReachTheRun) {
-  const fs::path dir = fresh_dir("lco-options");
+  const fs::path dir = halewing::test::output_dir("lco-options");
   auto edits = kShort;
   edits.push_back({"integrator = \"rk4\"", "integrator = \"rk4\"\nstall_r_squared = true\ndecay_ratio = 0.5"});
   const fs::path in = variant(dir, edits);
-  ASSERT_EQ(run("lco " + in.string() + " --out " + (dir / "out").string(), dir), 0) << text_of(dir / "stderr.txt");
+  ASSERT_EQ(run("lco " + in.string() + " --out " + (dir / "out").string(), dir), 0) << text_of(dir / "run.stderr");
   const auto j = nlohmann::json::parse(text_of(dir / "out" / "lco.json"));
   EXPECT_EQ(j["switches"]["stall_r_squared"], true);
   EXPECT_EQ(j["switches"]["structural_quartic"], false);

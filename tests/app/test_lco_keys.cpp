@@ -17,6 +17,8 @@
 #include "fem/errors.hpp"
 #include "io/aero_input.hpp"
 
+#include "tests/app/run_halewing.hpp"
+
 namespace fs = std::filesystem;
 namespace io = halewing::io;
 namespace aeroelastic = halewing::aeroelastic;
@@ -24,7 +26,6 @@ using halewing::InputError;
 
 namespace {
 
-const std::string kBinary = std::string(HALEWING_BINARY_DIR) + "/bin/halewing";
 
 // A minimal AERO.toml for `halewing lco`; `extra` goes into [lco] right after its header, so its
 // first line is line kExtraLine of the file.
@@ -165,11 +166,9 @@ TEST(LcoKeys, CommandPrintsOneErrorLineAndWritesNothing) {
   for (const BadCase& c : bad_cases()) {
     const fs::path p = write_input("lco-keys-cmd-" + std::to_string(k++), c.extra, c.tail);
     const fs::path dir = p.parent_path(), out = dir / "out";
-    const std::string cmd = kBinary + " lco " + p.string() + " --out " + out.string() + " --quiet > " +
-                            (dir / "stdout.txt").string() + " 2> " + (dir / "stderr.txt").string();
-    const int rc = std::system(cmd.c_str());
-    EXPECT_EQ(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, 2) << c.extra;
-    const std::string err = text_of(dir / "stderr.txt");
+    const auto run = halewing::test::run_halewing("lco " + p.string() + " --out " + out.string() + " --quiet", dir / "run");
+    EXPECT_EQ(run.status, 2) << c.extra;
+    const std::string& err = run.err;
     const std::string prefix = "error: " + p.string() + ":" + std::to_string(line_in_extra(c.extra, c.needle)) + ": ";
     EXPECT_EQ(err.rfind(prefix, 0), 0u) << "got: " << err << "expected prefix: " << prefix;
     EXPECT_NE(err.find(c.message), std::string::npos) << err;

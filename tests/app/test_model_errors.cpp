@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/app/file_text.hpp"
+#include "tests/app/run_halewing.hpp"
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -21,7 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kBinary = HALEWING_BINARY_DIR "/bin/halewing";
 const fs::path kData = fs::path(HALEWING_SOURCE_DIR) / "tests/app/data/model_errors";
 
 using halewing::test::slurp;
@@ -43,11 +43,9 @@ CmdResult run_model(const std::string& id, std::string toml, const std::string& 
   const size_t p = toml.find("MESH");
   if (p != std::string::npos) toml.replace(p, 4, (kData / mesh).string());
   std::ofstream(r.dir / "model.toml") << toml;
-  const std::string cmd = "cd '" + r.dir.string() + "' && '" + kBinary +
-                          "' modes model.toml --out result >stdout.txt 2>stderr.txt";
-  const int w = std::system(cmd.c_str());
-  r.status = WIFEXITED(w) ? WEXITSTATUS(w) : 128 + WTERMSIG(w);
-  r.err = slurp(r.dir / "stderr.txt");
+  const auto run = halewing::test::run_halewing_in(r.dir, "modes model.toml --out result", r.dir / "std");
+  r.status = run.status;
+  r.err = run.err;
   return r;
 }
 

@@ -26,13 +26,14 @@
 #include <vector>
 
 #include "tests/app/file_text.hpp"
+#include "tests/app/run_halewing.hpp"
 #include "io/atomic_file.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kBinary = HALEWING_BINARY_DIR "/bin/halewing";
+const std::string& kBinary = halewing::test::halewing_binary();
 const fs::path kBad = fs::path(HALEWING_SOURCE_DIR) / "tests/app/data/bad";
 
 // The model every case starts from: good.msh (4 quad4, 1 m x 0.1 m steel strip) clamped at x = 0.
@@ -70,23 +71,10 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 
 using halewing::test::slurp;
 
-struct RunResult {
-  int status = -1;  // exit status, or 128 + signal
-  std::string out, err;
-};
+using halewing::test::RunResult;
 
-// Runs the binary in `dir` with stdout and stderr captured in files.
-RunResult run_in(const fs::path& dir, const std::string& args) {
-  const std::string cmd = "cd '" + dir.string() + "' && '" + kBinary + "' " + args + " >stdout.txt 2>stderr.txt";
-  const int w = std::system(cmd.c_str());
-  RunResult r;
-  r.status = WIFEXITED(w) ? WEXITSTATUS(w) : 128 + WTERMSIG(w);
-  r.out = slurp(dir / "stdout.txt");
-  r.err = slurp(dir / "stderr.txt");
-  fs::remove(dir / "stdout.txt");
-  fs::remove(dir / "stderr.txt");
-  return r;
-}
+// Runs the binary in `dir`; the captured streams stay outside it (the tests list what a run left there).
+RunResult run_in(const fs::path& dir, const std::string& args) { return halewing::test::run_halewing_in(dir, args); }
 
 fs::path fresh_dir(const std::string& name) {
   static std::mt19937_64 rng{std::random_device{}()};

@@ -10,30 +10,17 @@
 #include <sstream>
 #include <string>
 
+#include "tests/app/run_halewing.hpp"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-const std::string kBin = HALEWING_BINARY_DIR "/bin/halewing";
 const std::string kStrip = HALEWING_SOURCE_DIR "/examples/strip/strip.toml";
 
-struct CmdResult {
-  int rc;
-  std::string err;
-};
-CmdResult run(const std::string& args, const fs::path& dir) {
-  const fs::path err = dir.string() + ".stderr";
-  const int s = std::system((kBin + " " + args + " > /dev/null 2> " + err.string()).c_str());
-  std::ifstream in(err);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(s) ? WEXITSTATUS(s) : -1, ss.str()};
-}
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("halewing-test-sweep-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+using CmdResult = halewing::test::RunResult;
+// The streams are captured next to CAPTURE (CAPTURE.stdout, CAPTURE.stderr).
+CmdResult run(const std::string& args, const fs::path& capture) { return halewing::test::run_halewing(args, capture); }
 json read_json(const fs::path& p) {
   std::ifstream in(p);
   return json::parse(in);
@@ -44,9 +31,9 @@ json read_json(const fs::path& p) {
 // same frequencies, every mode must be tracked with MAC ~ 1 and no ambiguity, and f/f_ub of the
 // uniform strip is 1 within the FE strip's error against beam theory (about 1 %, test_shell_models).
 TEST(Sweep, StripShiftSweepIsInvariantAndTracked) {
-  const fs::path out = scratch("shift");
+  const fs::path out = halewing::test::scratch_path("shift");
   const CmdResult r = run(" sweep " + kStrip + " --set solver.shift_hz=0.5:0.5:2 --out " + out.string(), out);
-  ASSERT_EQ(r.rc, 0) << r.err;
+  ASSERT_EQ(r.status, 0) << r.err;
   ASSERT_TRUE(fs::exists(out / "sweep.csv"));
   ASSERT_TRUE(fs::exists(out / "f_over_fub.png"));
   ASSERT_TRUE(fs::exists(out / "f_over_fub.svg"));
@@ -86,9 +73,9 @@ TEST(Sweep, StripShiftSweepIsInvariantAndTracked) {
 
 // A second --set makes a grid, first key fastest; a failed point is reported and the rest continue.
 TEST(Sweep, GridAndFailedPoint) {
-  const fs::path out = scratch("grid");
+  const fs::path out = halewing::test::scratch_path("grid");
   const CmdResult r = run(" sweep " + kStrip + " --set solver.shift_hz=1,-1 --set solver.modes=6,8 --out " + out.string(), out);
-  ASSERT_EQ(r.rc, 0) << r.err;
+  ASSERT_EQ(r.status, 0) << r.err;
   const json j = read_json(out / "sweep.json");
   ASSERT_EQ(j["points"].size(), 4u);
   const double shift[] = {1, -1, 1, -1}, modes[] = {6, 6, 8, 8};
@@ -107,9 +94,9 @@ TEST(Sweep, GridAndFailedPoint) {
 TEST(Sweep, BadInputIsRejectedWithFileAndLine) {
   for (const std::string set : {"solver.no_such_key=1,2", "spar.step_depth=0:0.1:0.9", "name=1,2", "solver.modes=",
                                 "solver.modes=4:0:8", "solver.modes=8:1:4", "solver.modes=4,x"}) {
-    const fs::path out = scratch("bad");
+    const fs::path out = halewing::test::scratch_path("bad");
     const CmdResult r = run(" sweep " + kStrip + " --set '" + set + "' --out " + out.string(), out);
-    EXPECT_EQ(r.rc, 2) << set << ": " << r.err;
+    EXPECT_EQ(r.status, 2) << set << ": " << r.err;
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << set << ": " << r.err;
     const auto at = r.err.find("strip.toml:");
     ASSERT_NE(at, std::string::npos) << set << ": " << r.err;
@@ -123,7 +110,7 @@ TEST(Sweep, BadInputIsRejectedWithFileAndLine) {
 // f1B = 1.8751^2/(2 pi) sqrt(E b t^3/12 / (rho b t L^4)), must be computed with it too (it used
 // the default steel: f_ub 1B 5.10 Hz instead of 3.61 Hz, and f/f_ub off by sqrt 2).
 TEST(Sweep, FubFollowsTheSteelOfTheModel) {
-  const fs::path dir = scratch("fub-steel");
+  const fs::path dir = halewing::test::scratch_path("fub-steel");
   fs::create_directories(dir);
   const double E = 100e9, rho = 7850.0, b = 0.0127, t = 0.00127, L = 0.4508;
   std::ofstream(dir / "spar.toml") << "name = \"spar-soft\"\n"
@@ -135,7 +122,7 @@ TEST(Sweep, FubFollowsTheSteelOfTheModel) {
   const CmdResult r = run(" sweep " + (dir / "spar.toml").string() + " --set solver.modes=4 --out " +
                               (dir / "out").string(),
                           dir / "out");
-  ASSERT_EQ(r.rc, 0) << r.err;
+  ASSERT_EQ(r.status, 0) << r.err;
   const json j = read_json(dir / "out" / "sweep.json");
   EXPECT_EQ(j["f_ub_inputs"]["E_pa"].get<double>(), E);
   const double f1B = 1.8751 * 1.8751 / (2 * M_PI) * std::sqrt(E * b * t * t * t / 12 / (rho * b * t * std::pow(L, 4)));

@@ -15,30 +15,20 @@
 #include "tests/app/file_text.hpp"
 #include "tests/app/test_figures_svg.hpp"
 
+#include "tests/app/run_halewing.hpp"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-const std::string kBin = HALEWING_BINARY_DIR "/bin/halewing";
 const std::string kModel = HALEWING_SOURCE_DIR "/examples/update/strip-tip-mass.toml";
 const std::string kParams =
     " --param material.steel.E=1.0e11:3.0e11 --param section.strip.thickness=0.8e-3:1.6e-3"
     " --param point_mass.1.mass=0.01:0.05";
 
-struct CmdResult {
-  int rc;
-  std::string err;
-};
-CmdResult run(const std::string& args, const fs::path& log) {
-  const int s = std::system((kBin + " " + args + " > /dev/null 2> " + log.string()).c_str());
-  return {WIFEXITED(s) ? WEXITSTATUS(s) : -1, halewing::test::slurp(log)};
-}
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("halewing-test-update-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+using CmdResult = halewing::test::RunResult;
+// The streams are captured next to CAPTURE (CAPTURE.stdout, CAPTURE.stderr).
+CmdResult run(const std::string& args, const fs::path& capture) { return halewing::test::run_halewing(args, capture); }
 json read_json(const fs::path& p) {
   std::ifstream in(p);
   return json::parse(in);
@@ -63,7 +53,7 @@ fs::path truth_measurements(const fs::path& dir) {
   const fs::path truth = dir / "truth.toml";
   std::ofstream(truth) << model_text("190e9", "0.00130", "0.030");
   const CmdResult r = run("modes " + truth.string() + " --out " + (dir / "truth").string(), dir / "modes.log");
-  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(r.status, 0) << r.err;
   const json m = read_json(dir / "truth" / "modes.json");
   std::ostringstream os;
   for (const auto& mode : m["modes"]) {
@@ -83,12 +73,12 @@ fs::path truth_measurements(const fs::path& dir) {
 // Exact data: recovered within 0.5 % (to the solver tolerance, in fact), std covering the error;
 // updated.toml solved again reproduces the measurements (the mesh path rewritten for its folder).
 TEST(Update, SyntheticTruthThroughTheCommand) {
-  const fs::path dir = scratch("truth");
+  const fs::path dir = halewing::test::scratch_dir("truth");
   const fs::path measured = truth_measurements(dir);
   const fs::path out = dir / "out";
   const CmdResult r = run("update " + kModel + " --measured " + measured.string() + kParams + " --out " + out.string(),
                           dir / "update.log");
-  ASSERT_EQ(r.rc, 0) << r.err;
+  ASSERT_EQ(r.status, 0) << r.err;
   const json j = read_json(out / "update.json");
   const double truth[] = {190e9, 1.30e-3, 0.030}, start[] = {240e9, 1.0e-3, 0.022};
   ASSERT_EQ(j["parameters"].size(), 3u);
@@ -122,14 +112,14 @@ TEST(Update, SyntheticTruthThroughTheCommand) {
 
   // updated.toml is a model: solved, it gives the measured frequencies.
   const CmdResult m = run("modes " + (out / "updated.toml").string() + " --out " + (dir / "check").string(), dir / "check.log");
-  ASSERT_EQ(m.rc, 0) << m.err;
+  ASSERT_EQ(m.status, 0) << m.err;
   const json t = read_json(dir / "truth" / "modes.json"), c = read_json(dir / "check" / "modes.json");
   for (size_t k = 0; k < 4; ++k)
     EXPECT_NEAR(c["modes"][k]["frequency_hz"].get<double>() / t["modes"][k]["frequency_hz"].get<double>(), 1.0, 1e-5);
 }
 
 TEST(Update, BadInputExitsTwoAndWritesNothing) {
-  const fs::path dir = scratch("bad");
+  const fs::path dir = halewing::test::scratch_dir("bad");
   const fs::path measured = dir / "m.toml";
   std::ofstream(measured) << "[[mode]]\nlabel = \"1B\"\nfrequency_hz = 3.0\n[[mode]]\nlabel = \"1C\"\nfrequency_hz = 30.0\n"
                              "[[mode]]\nlabel = \"2B\"\nfrequency_hz = 20.0\n";
@@ -154,7 +144,7 @@ TEST(Update, BadInputExitsTwoAndWritesNothing) {
   for (const auto& c : cases) {
     const fs::path out = dir / "out";
     const CmdResult r = run("update " + kModel + c.args + " --out " + out.string(), dir / "bad.log");
-    EXPECT_EQ(r.rc, 2) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find("error: "), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(c.fragment), std::string::npos) << c.args << "\n" << r.err;
     EXPECT_FALSE(fs::exists(out)) << c.args;
@@ -168,7 +158,7 @@ TEST(Update, BadInputExitsTwoAndWritesNothing) {
   const CmdResult p = run("update " + kModel + " --measured " + two.string() + kParams +
                               " --prior material.steel.E=2e10 --max-iterations 1 --out " + (dir / "prior").string(),
                           dir / "prior.log");
-  EXPECT_NE(p.rc, 2) << p.err;
+  EXPECT_NE(p.status, 2) << p.err;
 }
 
 // One iteration cannot reach the truth from 20-30 % away: exit 3, and the outputs hold the best
@@ -177,13 +167,13 @@ TEST(Update, BadInputExitsTwoAndWritesNothing) {
 // iterate of the history, never worse than the start, and updated.toml is that point (solved again,
 // it gives the reported FE frequencies).
 TEST(Update, NonConvergenceExitsThreeWithTheBestIterate) {
-  const fs::path dir = scratch("noconv");
+  const fs::path dir = halewing::test::scratch_dir("noconv");
   const fs::path measured = truth_measurements(dir);
   const fs::path out = dir / "out";
   const CmdResult r = run("update " + kModel + " --measured " + measured.string() + kParams +
                               " --max-iterations 1 --out " + out.string(),
                           dir / "update.log");
-  EXPECT_EQ(r.rc, 3) << r.err;
+  EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
   ASSERT_TRUE(fs::exists(out / "update.json")) << r.err;
   const json j = read_json(out / "update.json");
@@ -200,7 +190,7 @@ TEST(Update, NonConvergenceExitsThreeWithTheBestIterate) {
     EXPECT_DOUBLE_EQ(j["parameters"][k]["value"].get<double>(), (*best)["values"][k].get<double>()) << k;
   ASSERT_TRUE(fs::exists(out / "updated.toml"));
   const CmdResult m = run("modes " + (out / "updated.toml").string() + " --out " + (dir / "check").string(), dir / "check.log");
-  ASSERT_EQ(m.rc, 0) << m.err;
+  ASSERT_EQ(m.status, 0) << m.err;
   const json c = read_json(dir / "check" / "modes.json");
   ASSERT_EQ(j["pairs"].size(), 4u);
   for (const auto& p : j["pairs"]) {
