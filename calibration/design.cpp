@@ -474,7 +474,9 @@ DesignResult design(ModalEvaluator& ev, const ModelBuilder& build, const DesignP
                                                  } catch (const SolverError& err) {
                                                    last_failure = err.what();
                                                    log(std::string("  step rejected: ") + err.what());
-                                                   if (u == u0) fatal = std::current_exception();
+                                                   // The model's own start must solve; a Halton start that
+                                                   // cannot just ends its start.
+                                                   if (u == u0 && s == 0) fatal = std::current_exception();
                                                    return false;
                                                  } catch (...) {
                                                    fatal = std::current_exception();

@@ -7,6 +7,7 @@
 // design.json's flutter target (name "flutter", unit m/s); report.html names it. Bad input: a flutter
 // target without --aero, an AERO.toml that is missing, malformed or has no [structure] model, a
 // non-positive or non-numeric flutter target, an unknown --flutter-gradient (exit 2, nothing written).
+// The design map (--map) of the flutter speed against closed form (U_F ~ sqrt(E)).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -83,6 +84,31 @@ TEST(DesignFlutterCommand, FlutterTargetReachedAndCheckedByAnIndependentFlutterR
   const json cm = read_json(dir / "check-modes" / "modes.json");
   for (const auto& m : cm["modes"])
     if (m["label"] == "1B") EXPECT_NEAR(m["frequency_hz"].get<double>() / tf, 1.0, 0.02);
+  fs::remove_all(dir);
+}
+
+// A 2 x 2 design map over (E, one store half) with 1B and the flutter speed: along E at a fixed mass
+// both go exactly as sqrt(E) (K scales, shapes and masses stay; the flutter solution keeps its reduced
+// frequency), so the ratio of the two E columns is sqrt(2.4 / 1.5) for both, to the flutter
+// bisection's 1e-7 m/s (1e-6 relative allowed); the contour figures of both are written.
+TEST(DesignFlutterCommand, MapOfFlutterSpeedScalesAsSqrtE) {
+  const fs::path dir = scratch_path("design-flutter-map");
+  const auto r = run_halewing("design '" + kModel + "' --aero '" + kAero +
+                              "' --map material.steel.E=1.5e11,2.4e11 --map point_mass.1.mass=0.018,0.022"
+                              " --target 1B=1 --target flutter=1 --out '" + dir.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = read_json(dir / "map.json");
+  ASSERT_EQ(j["x"].size(), 2u);
+  ASSERT_EQ(j["y"].size(), 2u);
+  const double ratio = std::sqrt(2.4 / 1.5);
+  for (const char* q : {"f_1B_hz", "flutter_speed_m_s"})
+    for (int i = 0; i < 2; ++i) {
+      const json& row = j["values"][q][i];
+      ASSERT_TRUE(row[0].is_number() && row[1].is_number()) << q;
+      EXPECT_NEAR(row[1].get<double>() / row[0].get<double>(), ratio, 1e-6) << q << " at mass " << j["y"][i];
+    }
+  for (const char* f : {"contour_f1B.svg", "contour_flutter.svg", "contour_flutter.png", "map.csv"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
   fs::remove_all(dir);
 }
 
