@@ -107,8 +107,8 @@ TEST(EigenBlock, BlockProductEqualsColumnByColumn) {
 
 // One pattern, other values: the second solve takes the first one's analysis (analyses 1, reuses 1)
 // and its eigenpairs are bit-identical to a solve that analyses afresh (the same ordering and
-// supernodes give the same numeric factor). Scaling K by 2 scales the eigenvalues by 2. Another
-// pattern is analysed anew.
+// supernodes give the same numeric factor). Scaling K by 2 scales the eigenvalues by 2 (to their
+// round-off levels). Another pattern is analysed anew.
 TEST(EigenBlock, SymbolicAnalysisIsReusedForOnePattern) {
   fem::AssembledSystem sys = plate_system();
   auto reuse = std::make_shared<SymbolicReuse>();
@@ -123,7 +123,10 @@ TEST(EigenBlock, SymbolicAnalysisIsReusedForOnePattern) {
   const EigenResult fresh = solve(stiffer, EigenMethod::Block, 6);
   for (int k = 0; k < 6; ++k) {
     EXPECT_EQ(reused.eigenvalues(k), fresh.eigenvalues(k)) << "mode " << k + 1;
-    EXPECT_NEAR(reused.eigenvalues(k) / (2 * first.eigenvalues(k)), 1.0, 1e-10) << "mode " << k + 1;
+    // 2 K: lambda doubles exactly, up to the round-off level of each solve's x^T K x.
+    EXPECT_LE(std::abs(reused.eigenvalues(k) - 2 * first.eigenvalues(k)),
+              2 * (reused.roundoff_levels(k) + 2 * first.roundoff_levels(k)))
+        << "mode " << k + 1;
   }
   EXPECT_EQ((reused.vectors - fresh.vectors).cwiseAbs().maxCoeff(), 0.0);
   // Another mesh: another pattern.
