@@ -24,12 +24,13 @@
 #include <utility>
 #include <vector>
 
+#include "tests/app/run_halewing.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
 const fs::path kSource = HALEWING_SOURCE_DIR;
-const std::string kBinary = std::string(HALEWING_BINARY_DIR) + "/bin/halewing";
 
 using halewing::test::slurp;
 
@@ -64,14 +65,12 @@ TEST(DocsExamples, EveryReadmeCommandExists) {
   EXPECT_GE(commands.size(), 8u);  // modes, mesh, sweep, compare, flutter, lco, export, convert
   // `halewing NOSUCH --help` prints the top-level help and exits 0 (CLI11), so the exit status
   // alone proves nothing: a command's own help has the usage line "Usage: .../halewing CMD ...".
-  const fs::path help = fs::temp_directory_path() / ("halewing-readme-help-" + std::to_string(::getpid()));
   for (const std::string& c : commands) {
-    const int w = std::system((kBinary + " " + c + " --help > " + help.string() + " 2>&1").c_str());
-    EXPECT_TRUE(WIFEXITED(w) && WEXITSTATUS(w) == 0) << "README: `halewing " << c << " --help` failed";
+    const auto r = halewing::test::run_halewing(c + " --help");
+    EXPECT_EQ(r.status, 0) << "README: `halewing " << c << " --help` failed";
     const std::regex usage("Usage: \\S*halewing " + c + " ");
-    EXPECT_TRUE(std::regex_search(slurp(help), usage)) << "README: `halewing " << c << "` is not a command";
+    EXPECT_TRUE(std::regex_search(r.out + r.err, usage)) << "README: `halewing " << c << "` is not a command";
   }
-  fs::remove(help);
 }
 
 

@@ -24,11 +24,12 @@
 
 #include "meshes/wing_params.hpp"
 
+#include "tests/app/run_halewing.hpp"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-const std::string kBin = HALEWING_BINARY_DIR "/bin/halewing";
 const std::string kDir = HALEWING_SOURCE_DIR "/examples/design-curves/";
 const std::vector<double> kDn = {0.0, 0.3, 0.6, 0.9};
 constexpr double kL = 0.4508, kB = 0.0127, kT = 0.00127, kPhi = 10 * 0.0127 / kL;
@@ -56,11 +57,9 @@ double estimate(const std::string& mode, double d) {
 
 // label -> f/f_ub per d_N, after checking that 1B 2B 1C 1T are tracked and labelled at every point.
 std::map<std::string, std::vector<double>> sweep(const std::string& config) {
-  const fs::path out = fs::temp_directory_path() / ("halewing-long-" + config + "-" + std::to_string(::getpid()));
-  fs::remove_all(out);
-  const std::string cmd = kBin + " sweep " + kDir + config + ".toml --set spar.step_depth=0,0.3,0.6,0.9 --out " +
-                          out.string() + " > /dev/null 2>&1";
-  EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0) << cmd;
+  const fs::path out = halewing::test::scratch_path("long-" + config);
+  const std::string args = "sweep " + kDir + config + ".toml --set spar.step_depth=0,0.3,0.6,0.9 --out " + out.string();
+  EXPECT_EQ(halewing::test::halewing_status(args), 0) << args;
   std::ifstream in(out / "sweep.json");
   const json j = json::parse(in);
   std::map<std::string, std::vector<double>> f;
