@@ -11,11 +11,16 @@
 # Prints the wall time, the FE solves and the achieved values of each run, and the load (uptime).
 # Usage: bench/design_wing.sh [path/to/halewing] [OUTDIR] [STAGES]
 #        (defaults build/bin/halewing, out/design-wing, "frequencies flutter")
+# MODEL and FREQ_TARGETS override the model and the frequency stage's targets, e.g. the default mesh:
+#   MODEL=examples/wing/hale-wing.toml FREQ_TARGETS="--target 1B=1.885 --target 1C=11.22 --target 1T=22.51" \
+#     bench/design_wing.sh build/bin/halewing out/design-wing-default frequencies
+# (the default mesh's 2.218 / 14.02 / 18.76 Hz moved by -15 / -20 / +20 %, docs/design-curves.md Table 2.1).
 set -e
 BIN=${1:-build/bin/halewing}
 OUT=${2:-out/design-wing}
 STAGES=${3:-"frequencies flutter"}
-MODEL=examples/design/hale-wing-study.toml
+MODEL=${MODEL:-examples/design/hale-wing-study.toml}
+FREQ_TARGETS=${FREQ_TARGETS:-"--target 1B=1.90 --target 1C=11.4 --target 1T=22.8"}
 PARAMS="--param spar.step_depth=0:0.9 --param store.mass=0.01:0.1 --param store.inertia_torsion=0.2e-4:3e-4"
 mkdir -p "$OUT"
 now() { date +%s.%N; }
@@ -36,7 +41,7 @@ for stage in $STAGES; do
   START=$(now)
   case $stage in
     frequencies)
-      "$BIN" design $MODEL --target 1B=1.90 --target 1C=11.4 --target 1T=22.8 $PARAMS --out "$OUT/frequencies" ;;
+      "$BIN" design $MODEL $FREQ_TARGETS $PARAMS --out "$OUT/frequencies" ;;
     flutter)
       "$BIN" design $MODEL --aero examples/design/hale-wing-study-flutter.toml \
         --target 1B=1.90 --target 1C=11.4 --target flutter=${FLUTTER_TARGET:-42} $PARAMS --out "$OUT/flutter" ;;
