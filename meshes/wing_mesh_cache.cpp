@@ -1,8 +1,8 @@
 // Reuse of the wing mesh between models that differ only in properties; see wing_mesh_cache.hpp.
 #include "meshes/wing_mesh_cache.hpp"
 
+#include <atomic>
 #include <cstdio>
-#include <cstdlib>
 #include <deque>
 #include <mutex>
 
@@ -18,10 +18,9 @@ std::mutex g_mutex;
 std::deque<Entry> g_entries;
 WingMeshCacheStats g_stats;
 
-bool cache_enabled() {
-  const char* v = std::getenv("HALEWING_WING_MESH_CACHE");
-  return !(v && std::string(v) == "0");
-}
+std::atomic<bool> g_enabled{true};
+
+bool cache_enabled() { return g_enabled.load(); }
 
 void add(std::string& s, const char* name, double v) {
   char b[64];
@@ -84,6 +83,8 @@ void store_wing_geometry(const std::string& key, const WingGeometry& g) {
   g_entries.push_back({key, g});
   while (int(g_entries.size()) > kWingMeshCacheSize) g_entries.pop_front();
 }
+
+void set_wing_mesh_cache_enabled(bool enabled) { g_enabled.store(enabled); }
 
 WingMeshCacheStats wing_mesh_cache_stats() {
   std::lock_guard<std::mutex> lock(g_mutex);

@@ -35,11 +35,12 @@ struct WingGeometry {
 };
 
 // Process-wide cache of the last kWingMeshCacheSize geometries (thread-safe). find() returns false on
-// a miss; store() replaces the oldest entry. HALEWING_WING_MESH_CACHE=0 in the environment turns the
-// cache off (every build meshes).
+// a miss; store() replaces the oldest entry. set_wing_mesh_cache_enabled(false) turns the cache off
+// for the process (every build meshes; find() misses without counting, store() keeps nothing).
 inline constexpr int kWingMeshCacheSize = 8;  // a few MB each at the default mesh
 bool find_wing_geometry(const std::string& key, WingGeometry& out);
 void store_wing_geometry(const std::string& key, const WingGeometry& g);
+void set_wing_mesh_cache_enabled(bool enabled);
 
 // Statistics (for tests and benchmarks): lookups that hit and that missed since the start.
 struct WingMeshCacheStats {

@@ -45,9 +45,12 @@ void expect_same_mesh(const fem::Model& a, const fem::Model& b) {
 }
 
 fem::Model fresh_build(const meshes::WingParams& p) {
-  setenv("HALEWING_WING_MESH_CACHE", "0", 1);
+  const auto before = meshes::wing_mesh_cache_stats();
+  meshes::set_wing_mesh_cache_enabled(false);
   fem::Model m = meshes::build_wing_model(p);
-  unsetenv("HALEWING_WING_MESH_CACHE");
+  meshes::set_wing_mesh_cache_enabled(true);
+  const auto after = meshes::wing_mesh_cache_stats();
+  EXPECT_EQ(after.hits, before.hits) << "a fresh build must not come from the cache";
   return m;
 }
 
