@@ -22,7 +22,8 @@ namespace {
 // Whitespace-separated tokens with their line numbers; MSH readers (Gmsh's too) read tokens, not lines.
 class Lexer {
  public:
-  Lexer(const std::string& text, const std::string& name) : s_(text), name_(name) {}
+  Lexer(const std::string& text, const std::string& name, int first_line = 1)
+      : s_(text), name_(name), line_(first_line), tok_line_(first_line) {}
   bool next(std::string_view& tok) {
     while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) {
       if (s_[pos_] == '\n') ++line_;
@@ -100,10 +101,26 @@ class Lexer {
   const std::string& s_;
   const std::string& name_;
   size_t pos_ = 0;
-  int line_ = 1, tok_line_ = 1;
+  int line_, tok_line_;
 };
 
 constexpr long kMaxTag = std::numeric_limits<int>::max();
+
+// $PhysicalNames: Gmsh 4.8 segfaults on a physical name of dimension 4 and loops on garbled names
+// (found by fuzzing): check them all.
+void check_physical_names(Lexer& lx) {
+  const char* S = "$PhysicalNames";
+  const long count = lx.integer(S, "the number of names", 0, kMaxTag);
+  for (long i = 0; i < count; ++i) {
+    lx.integer(S, "the dimension of a physical group", 0, 3);
+    lx.integer(S, "a physical tag", 1, kMaxTag);
+    std::string_view name = lx.need(S);
+    if (name.empty() || name[0] != '"') lx.fail("$PhysicalNames: a name must be in double quotes");
+    while (name.size() < 2 || name.back() != '"') name = lx.need(S);  // names may hold spaces
+    lx.line_must_end("a physical name");  // Gmsh reads one name per line
+  }
+  lx.expect_end("PhysicalNames");
+}
 
 }  // namespace
 
@@ -125,18 +142,20 @@ MshLines::ElementRef MshLines::element(const fem::Mesh& mesh, const fem::Element
 
 MshLines scan_msh_text(const std::string& text, const std::string& name) {
   MshLines out;
-  // Binary MSH 4.1 ("$MeshFormat\n4.1 1 8"): not scanned; meshes::read_msh probes it in a child.
+  // Binary MSH 4.1 ("$MeshFormat\n4.1 1 8"): only its header and its ASCII $PhysicalNames are
+  // scanned (below); meshes::read_msh probes the rest in a child.
+  bool binary = false;
   {
     std::istringstream head(text.substr(0, 64));
     std::string tag, version;
     int file_type = -1;
     head >> tag >> version >> file_type;
-    if (tag == "$MeshFormat" && version == "4.1" && file_type == 1) return out;
+    binary = tag == "$MeshFormat" && version == "4.1" && file_type == 1;
   }
   // Gmsh reads section headers and physical names line by line and numbers token by token; a
   // control character (vertical tab, form feed, NUL) is whitespace to one and not the other, and a
   // fuzzed file built on that desynchronised Gmsh's reader into a bad free. Refuse them.
-  {
+  if (!binary) {
     int line = 1;
     for (unsigned char c : text) {
       if (c == '\n') ++line;
@@ -172,7 +191,22 @@ MshLines scan_msh_text(const std::string& text, const std::string& name) {
   // Binary files cannot be scanned token by token. Gmsh's binary reader segfaults on damaged ones
   // (found by fuzzing), so meshes::read_msh reads a binary file in a child process first and refuses
   // it if the child does not come back cleanly.
-  if (file_type == 1) return out;
+  // Its $PhysicalNames section is ASCII, though, and Gmsh's handling of damaged names is as unsafe
+  // there (a garbled name sent GModel::setPhysicalName into an endless loop in one process and not
+  // in another: fuzz/corpus/msh/crash-binary-*): the names get the ASCII checks.
+  if (file_type == 1) {
+    const size_t names = text.find("\n$PhysicalNames"), data = text.find("\n$Entities");
+    if (names != std::string::npos && (data == std::string::npos || names < data)) {
+      const int line = 2 + int(std::count(text.begin(), text.begin() + names, '\n'));
+      const std::string section = text.substr(names + 1);  // the lexer keeps a reference
+      Lexer sub(section, name, line);
+      std::string_view h;
+      sub.next(h);
+      sub.line_must_end("$PhysicalNames");
+      check_physical_names(sub);
+    }
+    return out;
+  }
   lx.expect_end("MeshFormat");
 
   std::unordered_set<long> element_tags;
@@ -183,18 +217,7 @@ MshLines scan_msh_text(const std::string& text, const std::string& name) {
     const int sec_line = lx.line();
     lx.line_must_end(("$" + sec).c_str());  // Gmsh reads section headers as whole lines
     if (sec == "PhysicalNames") {
-      // Gmsh 4.8 segfaults on a physical name of dimension 4 (found by fuzzing): check them all.
-      const char* S = "$PhysicalNames";
-      const long count = lx.integer(S, "the number of names", 0, kMaxTag);
-      for (long i = 0; i < count; ++i) {
-        lx.integer(S, "the dimension of a physical group", 0, 3);
-        lx.integer(S, "a physical tag", 1, kMaxTag);
-        std::string_view name = lx.need(S);
-        if (name.empty() || name[0] != '"') lx.fail("$PhysicalNames: a name must be in double quotes");
-        while (name.size() < 2 || name.back() != '"') name = lx.need(S);  // names may hold spaces
-        lx.line_must_end("a physical name");  // Gmsh reads one name per line
-      }
-      lx.expect_end("PhysicalNames");
+      check_physical_names(lx);
     } else if (sec == "Entities") {
       const char* S = "$Entities";
       long count[4];

@@ -621,6 +621,21 @@ TEST(FuzzCorpus, WingToml) {
   EXPECT_GE(accepted, 8);
 }
 
+// A binary MSH file whose $PhysicalNames (ASCII even in binary files) is garbled: Gmsh's reader
+// looped without end in GModel::setPhysicalName in one process after reading it cleanly in the
+// probe child, so the scan must refuse it before Gmsh sees it.
+TEST(FuzzCorpus, BinaryMshWithGarbledNamesIsRefusedBeforeGmsh) {
+  const fs::path f = fs::path(HALEWING_SOURCE_DIR) / "fuzz/corpus/msh/crash-binary-physical-names-gmsh-segv.msh";
+  try {
+    halewing::meshes::scan_msh_text(slurp(f), "garbled.msh");
+    ADD_FAILURE() << "the garbled names were accepted";
+  } catch (const halewing::InputError& e) {
+    // Line 6: `1 1 "root" 11 1 50`, a name line with more after the name.
+    EXPECT_NE(std::string(e.what()).find("a physical name must be alone on its line"), std::string::npos) << e.what();
+    EXPECT_EQ(e.where().line, 6) << e.what();
+  }
+}
+
 TEST(FuzzCorpus, Msh) {
   const auto files = corpus("msh");
   ASSERT_GE(files.size(), 10u);
