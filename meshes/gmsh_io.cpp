@@ -10,10 +10,12 @@
 #include <cerrno>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <thread>
 #include <unordered_map>
 
 #include "fem/errors.hpp"
@@ -90,11 +92,25 @@ bool loads_in_child(const std::string& path) {
   }
   // A signal (a profiler's or libFuzzer's timer) interrupts waitpid with EINTR: wait again, or the
   // child would be left a zombie and the damaged file read in this process after all.
+  // A damaged file can also send Gmsh's reader into an endless loop (one fuzzed file did, in
+  // GModel::setPhysicalName): a child that has not finished after kProbeSeconds is killed and the
+  // file refused. Reading even a multi-million-node binary mesh takes seconds.
+  constexpr double kProbeSeconds = 300;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(kProbeSeconds);
   int status = 0;
   pid_t w;
-  do {
-    w = waitpid(pid, &status, 0);
-  } while (w < 0 && errno == EINTR);
+  for (;;) {
+    w = waitpid(pid, &status, WNOHANG);
+    if (w == pid || (w < 0 && errno != EINTR)) break;
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      do {
+        w = waitpid(pid, &status, 0);
+      } while (w < 0 && errno == EINTR);
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   if (w < 0) return true;
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
