@@ -25,16 +25,22 @@ struct RunResult {
 };
 
 namespace detail {
-inline RunResult run_with_prefix(const std::string& prefix, const std::string& args, std::filesystem::path capture) {
+// COMMAND through the shell, its stdout and stderr captured in CAPTURE.stdout / CAPTURE.stderr
+// (default: a per-process file under the temporary directory), read back and left in place.
+inline RunResult run_shell(const std::string& command, std::filesystem::path capture) {
   if (capture.empty())
     capture = std::filesystem::temp_directory_path() / ("halewing-test-run-" + std::to_string(::getpid()));
   const std::string o = capture.string() + ".stdout", e = capture.string() + ".stderr";
-  const int s = std::system((prefix + "'" + halewing_binary() + "' " + args + " > '" + o + "' 2> '" + e + "'").c_str());
+  const int s = std::system((command + " > '" + o + "' 2> '" + e + "'").c_str());
   RunResult r;
   r.status = WIFEXITED(s) ? WEXITSTATUS(s) : 128 + WTERMSIG(s);
   r.out = slurp(o);
   r.err = slurp(e);
   return r;
+}
+
+inline RunResult run_with_prefix(const std::string& prefix, const std::string& args, std::filesystem::path capture) {
+  return run_shell(prefix + "'" + halewing_binary() + "' " + args, std::move(capture));
 }
 }  // namespace detail
 

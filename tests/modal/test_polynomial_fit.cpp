@@ -14,13 +14,13 @@ using halewing::modal::fit_legendre;
 
 namespace {
 // p(t) = t^2 (1 - 3t + 5t^4 - 2t^8), a clamped-root shape of degree 10, and its t-derivatives.
+constexpr double kCoef[11] = {0, 0, 1, -3, 0, 0, 5, 0, 0, 0, -2};
 double p(double t, int r) {
-  const double c[] = {0, 0, 1, -3, 0, 0, 5, 0, 0, 0, -2};
   double v = 0;
   for (int k = r; k <= 10; ++k) {
     double f = 1;
     for (int j = 0; j < r; ++j) f *= k - j;
-    v += c[k] * f * std::pow(t, k - r);
+    v += kCoef[k] * f * std::pow(t, k - r);
   }
   return v;
 }
@@ -42,8 +42,7 @@ TEST(PolynomialFit, ExactForItsDegreeWithDerivatives) {
         EXPECT_NEAR(f.derivative(L * t, r) * std::pow(L, r), p(t, r), 1e-9 * (1 + std::abs(p(t, r)))) << q << " " << r;
     const auto a = f.monomial_coefficients();
     ASSERT_EQ(a.size(), 11u);
-    const double c[] = {0, 0, 1, -3, 0, 0, 5, 0, 0, 0, -2};
-    for (int k = 0; k <= 10; ++k) EXPECT_NEAR(a[k], c[k], 1e-8) << q << " " << k;
+    for (int k = 0; k <= 10; ++k) EXPECT_NEAR(a[k], kCoef[k], 1e-8) << q << " " << k;
   }
 }
 
