@@ -83,14 +83,9 @@ void scatter(const SparsityPattern& pattern, const RowMajorT& T, int block, cons
       p = std::lower_bound(p, pe, red[a]);
       const long q = p - inner;
       const double k = w.Kr(a, b), m = w.Mr(a, b);
-      if (k != 0.0) {
-#pragma omp atomic
-        kv[q] += k;
-      }
-      if (m != 0.0) {
-#pragma omp atomic
-        mv[q] += m;
-      }
+      // No other thread writes this entry now: the elements of one colour share no reduced DOF.
+      if (k != 0.0) kv[q] += k;
+      if (m != 0.0) mv[q] += m;
     }
   }
 }
@@ -407,7 +402,44 @@ Assembler::Assembler(const Model& model)
     : model_(model),
       element_section_(element_sections(model)),
       dofs_(build_dof_system(model, element_section_)),
-      pattern_(model, element_section_, dofs_) {}
+      pattern_(model, element_section_, dofs_) {
+  // Greedy colouring in element order. The resources an element writes are its mesh nodes (the
+  // nodal masses) and its reduced DOFs (K and M; through rigid links and ties elements without a
+  // common node can share one): it takes the lowest colour none of its resources has seen yet.
+  const long ne = long(model.mesh.elements.size());
+  const int nodes = int(model.mesh.nodes.size());
+  std::vector<std::vector<int>> seen(size_t(nodes) + size_t(std::max(0, dofs_.num_reduced)));
+  std::vector<int> color(size_t(ne), -1), stamp;
+  int colors = 0;
+  for (long e = 0; e < ne; ++e) {
+    const int block = pattern_.element_block(int(e));
+    if (element_section_[size_t(e)] < 0 || block < 0) continue;
+    const auto for_each_resource = [&](auto&& f) {
+      for (int n : model.mesh.elements[size_t(e)].nodes) f(size_t(n));
+      const int* red = pattern_.block_dofs(block);
+      for (int k = 0; k < pattern_.block_size(block); ++k) f(size_t(nodes) + size_t(red[k]));
+    };
+    for_each_resource([&](size_t r) {
+      for (int c : seen[r]) stamp[size_t(c)] = int(e);
+    });
+    int c = 0;
+    while (c < colors && stamp[size_t(c)] == int(e)) ++c;
+    if (c == colors) {
+      ++colors;
+      stamp.push_back(-1);
+    }
+    color[size_t(e)] = c;
+    for_each_resource([&](size_t r) { seen[r].push_back(c); });
+  }
+  color_start_.assign(size_t(colors) + 1, 0);
+  for (long e = 0; e < ne; ++e)
+    if (color[size_t(e)] >= 0) ++color_start_[size_t(color[size_t(e)]) + 1];
+  for (int c = 0; c < colors; ++c) color_start_[size_t(c) + 1] += color_start_[size_t(c)];
+  colored_elements_.resize(size_t(color_start_.back()));
+  std::vector<long> next(color_start_.begin(), color_start_.end() - 1);
+  for (long e = 0; e < ne; ++e)
+    if (color[size_t(e)] >= 0) colored_elements_[size_t(next[size_t(color[size_t(e)])]++)] = e;
+}
 
 void Assembler::fill(const Fill& f, Eigen::SparseMatrix<double>& K, Eigen::SparseMatrix<double>& M,
                      AssembledSystem* sys) const {
@@ -426,14 +458,19 @@ void Assembler::fill(const Fill& f, Eigen::SparseMatrix<double>& K, Eigen::Spars
       m_scale[s] = scale_of(f.scales->mass, s);
     }
 
-  // Element kernels throw InputError on degenerate geometry; carry the first one out of the loop.
+  // Element kernels throw InputError on degenerate geometry; carry the first one (lowest element
+  // number) out of the loop.
   std::string error_message;
+  long error_element = ne;
+  const int colors = int(color_start_.size()) - 1;
 #pragma omp parallel
   {
     std::vector<int> dofs;
     ScatterWork work;
-#pragma omp for schedule(dynamic, 64)
-    for (long e = 0; e < ne; ++e) {
+    for (int c = 0; c < colors; ++c)  // the implicit barrier of each loop separates the colours
+#pragma omp for schedule(dynamic, 16)
+    for (long k = color_start_[size_t(c)]; k < color_start_[size_t(c) + 1]; ++k) {
+      const long e = colored_elements_[size_t(k)];
       const int s = element_section_[e];
       if (s < 0 || (f.only_section >= 0 && s != f.only_section)) continue;
       const Element& el = mesh.elements[e];
@@ -449,16 +486,17 @@ void Assembler::fill(const Fill& f, Eigen::SparseMatrix<double>& K, Eigen::Spars
           for (int b = 0; b < int(el.nodes.size()); ++b) row += em.M(per * a, per * b);
           row *= m_scale[s];
           mx += row;
-#pragma omp atomic
-          nm[el.nodes[a]] += row;
+          nm[el.nodes[a]] += row;  // the colour's elements share no node
         }
         element_mass[e] = mx;
         element_dofs(el, dofs);
         scatter(pattern_, ds.T, pattern_.element_block(int(e)), dofs, em.K, em.M, k_scale[s], m_scale[s], K, M, work);
       } catch (const InputError& err) {
 #pragma omp critical
-        if (error_message.empty())
+        if (e < error_element) {
+          error_element = e;
           error_message = "element " + std::to_string(e + 1) + " of group '" + sec.group + "': " + err.message();
+        }
       }
     }
   }

@@ -163,6 +163,11 @@ class Assembler {
   std::vector<int> element_section_;
   DofSystem dofs_;
   SparsityPattern pattern_;
+  // Elements grouped by colour: no two elements of one colour share a mesh node or a reduced DOF,
+  // so the threads fill one colour at a time without atomics, and every entry of K and M sums its
+  // element contributions in colour order: the same bits whatever the thread count.
+  std::vector<long> color_start_{0};  // colour c: colored_elements_[color_start_[c] .. color_start_[c + 1])
+  std::vector<long> colored_elements_;
 };
 
 }  // namespace halewing::fem

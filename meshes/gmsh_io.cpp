@@ -2,6 +2,7 @@
 #include "meshes/gmsh_io.hpp"
 
 #include <gmsh.h>
+#include <omp.h>
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -117,7 +118,7 @@ bool loads_in_child(const std::string& path) {
 
 }  // namespace
 
-GmshSession::GmshSession(bool verbose) {
+GmshSession::GmshSession(bool verbose) : omp_threads_(omp_get_max_threads()) {
   gmsh_mutex().lock();
   gmsh::initialize(0, nullptr, false);
   gmsh::option::setNumber("General.Terminal", verbose ? 1 : 0);
@@ -129,6 +130,7 @@ GmshSession::~GmshSession() {
     gmsh::finalize();
   } catch (...) {
   }
+  omp_set_num_threads(omp_threads_);  // Gmsh's meshing inside the session keeps its own setting
   gmsh_mutex().unlock();
 }
 

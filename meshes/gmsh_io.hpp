@@ -21,12 +21,18 @@ fem::Mesh mesh_from_current_gmsh_model(const std::string& source_name);
 void write_mesh_msh(const fem::Mesh& mesh, const std::string& path);
 
 // RAII guard for gmsh::initialize()/finalize(), quiet by default. Gmsh is process-global: use one at a time.
+// gmsh::initialize sets the calling thread's OpenMP thread count to its General.NumThreads (1 by
+// default), which would leave every later OpenMP region of the run (assembly, the eigensolver's
+// block products) on one thread: the destructor restores the count found at construction.
 class GmshSession {
  public:
   explicit GmshSession(bool verbose = false);
   ~GmshSession();
   GmshSession(const GmshSession&) = delete;
   GmshSession& operator=(const GmshSession&) = delete;
+
+ private:
+  int omp_threads_ = 1;
 };
 
 }  // namespace halewing::meshes

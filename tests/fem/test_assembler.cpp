@@ -5,8 +5,12 @@
 // section checks and material_problem give one message per broken rule.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <Eigen/Dense>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "fem/assembly.hpp"
 #include "fem/errors.hpp"
@@ -72,8 +76,8 @@ Model two_section_plate(int nx = 8, int ny = 2) {
 
 MatrixXd dense(const Eigen::SparseMatrix<double>& A) { return MatrixXd(A); }
 
-// Relative difference of two lower-triangular matrices (the assembly's atomic adds may sum in
-// another order: round-off, 1e-15 relative per entry).
+// Relative difference of two lower-triangular matrices (two assemblies that sum in another order
+// differ by round-off, 1e-15 relative per entry).
 double rel_diff(const Eigen::SparseMatrix<double>& A, const Eigen::SparseMatrix<double>& B) {
   return (dense(A) - dense(B)).norm() / dense(B).norm();
 }
@@ -109,6 +113,32 @@ TEST(Assembler, ReproducesAssembleAndItsMasses) {
 }
 
 // K = K_left + K_right, M = M_left + M_right + the point-mass block, each on the same pattern.
+// The threads fill one colour of elements at a time (no two share a node or a reduced DOF, the tip
+// edge's elements share the point mass's reference DOFs), so every entry sums in colour order:
+// K, M and the nodal masses are the same bits on 1, 2 and 3 threads. (With one colour, i.e. the
+// former dynamic schedule with atomic adds, 1 and 3 threads differ in the last bits.)
+TEST(Assembler, ResultIsTheSameBitsOnAnyNumberOfThreads) {
+  const Model model = two_section_plate(48, 12);
+  const int threads_before = omp_get_max_threads();
+  std::vector<AssembledSystem> runs;
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    runs.push_back(assemble(model));
+  }
+  omp_set_num_threads(threads_before);
+  for (size_t r = 1; r < runs.size(); ++r) {
+    SCOPED_TRACE("threads " + std::to_string(r + 1));
+    ASSERT_EQ(runs[r].K.nonZeros(), runs[0].K.nonZeros());
+    ASSERT_EQ(runs[r].M.nonZeros(), runs[0].M.nonZeros());
+    long differ = 0;
+    for (long q = 0; q < long(runs[0].K.nonZeros()); ++q) differ += runs[r].K.valuePtr()[q] != runs[0].K.valuePtr()[q];
+    for (long q = 0; q < long(runs[0].M.nonZeros()); ++q) differ += runs[r].M.valuePtr()[q] != runs[0].M.valuePtr()[q];
+    EXPECT_EQ(differ, 0);
+    EXPECT_EQ(runs[r].node_mass, runs[0].node_mass);
+    EXPECT_EQ(runs[r].total_mass, runs[0].total_mass);
+  }
+}
+
 TEST(Assembler, SectionContributionsAddUpToTheSystem) {
   const Model model = two_section_plate();
   const Assembler assembler(model);

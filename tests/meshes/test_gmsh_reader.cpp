@@ -1,6 +1,7 @@
 // The Gmsh SDK reader: ASCII and binary MSH 4.1 give the same mesh; a damaged binary file is an
-// InputError, not a crash of the process.
+// InputError, not a crash of the process; reading leaves the OpenMP thread count as it was.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "fem/errors.hpp"
 #include "meshes/gmsh_io.hpp"
@@ -31,6 +32,17 @@ TEST(GmshReader, AsciiAndBinaryAgree) {
   ASSERT_NE(root, nullptr);
   EXPECT_EQ(root->nodes.size(), 9u);  // 4 quad8 edges across the width
   for (int n : root->nodes) EXPECT_EQ(a.nodes[n].x(), 0.0);
+}
+
+// gmsh::initialize sets the OpenMP thread count to Gmsh's General.NumThreads (1): before
+// GmshSession restored it, every OpenMP region after reading a mesh (assembly, the eigensolver's
+// products) ran on one thread.
+TEST(GmshReader, ReadingKeepsTheOpenMpThreadCount) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(3);
+  (void)meshes::read_msh(src + "/examples/strip/strip.msh");
+  EXPECT_EQ(omp_get_max_threads(), 3);
+  omp_set_num_threads(before);
 }
 
 TEST(GmshReader, DamagedBinaryFileIsAnInputError) {
