@@ -356,55 +356,137 @@ class DeflatedShiftInvert {
 
 // Y = A X for a symmetric A stored as its lower triangle (CSC) and a block X of b columns. Eigen's
 // selfadjointView product traverses A once per column of X; this one reads A once for the whole
-// block, on row-major copies of X and Y (each nonzero updates b contiguous entries), split over
-// the OpenMP threads by columns of A, the scattered upper-triangle part into per-thread buffers.
+// block, on row-major copies of X and Y (each nonzero updates b contiguous entries; b is a template
+// constant up to 16, so that those updates are vector instructions).
+// Threads take contiguous column ranges [j0, j1) of about equal nonzero counts. Row i of Y collects
+// A(i, j) x_j from the columns j <= i (the stored lower part) and A(j, i) x_j from the columns j > i
+// (the transposed part, accumulated in column i itself). A thread therefore writes rows >= j0 only:
+// its own rows [j0, j1) in Y directly, and rows >= j1 (the entries of its columns below its diagonal
+// block; few when the numbering is banded) into a small spill block sized from its largest row
+// index, which the owning threads add after a barrier. No thread writes another's rows, and no
+// n x b buffer per thread is allocated or zeroed.
+template <int B>
+void sym_lower_range(const int* outer, const int* inner, const double* val, Eigen::Index j0, Eigen::Index j1,
+                     const double* xr, double* yr, double* spill, int b_runtime) {
+  const int b = B > 0 ? B : b_runtime;
+  double acc[B > 0 ? B : 1];
+  std::vector<double> acc_dyn(B > 0 ? 0 : size_t(b));
+  double* a = B > 0 ? acc : acc_dyn.data();
+  for (Eigen::Index j = j0; j < j1; ++j) {
+    const double* xj = xr + j * b;
+    for (int q = 0; q < b; ++q) a[q] = 0.0;
+    for (int p = outer[j]; p < outer[j + 1]; ++p) {
+      const Eigen::Index i = inner[p];
+      const double v = val[p];
+      const double* xi = xr + i * b;
+      for (int q = 0; q < b; ++q) a[q] += v * xi[q];
+      if (i != j) {
+        double* yi = i < j1 ? yr + i * b : spill + (i - j1) * b;
+        for (int q = 0; q < b; ++q) yi[q] += v * xj[q];
+      }
+    }
+    double* yj = yr + j * b;
+    for (int q = 0; q < b; ++q) yj[q] += a[q];
+  }
+}
+
+using RangeKernel = void (*)(const int*, const int*, const double*, Eigen::Index, Eigen::Index, const double*,
+                             double*, double*, int);
+template <int... Bs>
+RangeKernel range_kernel(int b, std::integer_sequence<int, Bs...>) {
+  RangeKernel k = &sym_lower_range<0>;
+  ((b == Bs + 1 ? (k = &sym_lower_range<Bs + 1>, 0) : 0), ...);
+  return k;
+}
+
 Mat sym_lower_times(const SpMat& A, const Mat& X) {
   using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const Eigen::Index n = A.cols();
   const int b = int(X.cols());
-  if (b == 0) return Mat(n, 0);
-  const RowMat Xr = X;
-  RowMat Yr = RowMat::Zero(n, b);
+  if (b == 0 || n == 0) return Mat::Zero(n, b);
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
   const double* val = A.valuePtr();
-  const int threads = n * b > 200000 ? std::max(1, omp_get_max_threads()) : 1;
-  // One thread: scatter into Yr itself. Several: each scatters into its own buffer (rows i > j can
-  // belong to another thread's columns) and gathers into Yr's rows of its own columns.
-  std::vector<RowMat> scatter(threads > 1 ? threads : 0);
+  const RangeKernel kernel = range_kernel(b, std::make_integer_sequence<int, 16>{});
+  const int threads = n * b > 200000 ? std::max(1, std::min<int>(omp_get_max_threads(), int(n))) : 1;
+  // Column ranges of about equal nonzero counts: thread t owns [cut[t], cut[t + 1]).
+  std::vector<Eigen::Index> cut(size_t(threads) + 1, n);
+  cut[0] = 0;
+  const long nnz = outer[n];
+  for (int t = 1; t < threads; ++t)
+    cut[size_t(t)] = std::upper_bound(outer, outer + n + 1, int(long(nnz) * t / threads)) - outer - 1;
+  for (int t = 1; t <= threads; ++t) cut[size_t(t)] = std::max(cut[size_t(t)], cut[size_t(t) - 1]);
+  RowMat Xr(n, b), Yr(n, b);
+  std::vector<std::vector<double>> spill(static_cast<size_t>(threads));
+  std::vector<Eigen::Index> spill_end(size_t(threads), 0);  // spill t covers rows [cut[t + 1], spill_end[t])
+  Mat Y(n, b);
 #pragma omp parallel num_threads(threads)
   {
-    RowMat* mine = &Yr;
-    if (threads > 1) {
-      const int t = omp_get_thread_num();
-      scatter[t] = RowMat::Zero(n, b);
-      mine = &scatter[t];
-    }
-    std::vector<double> acc(b);
-#pragma omp for schedule(static)
-    for (Eigen::Index j = 0; j < n; ++j) {
-      const double* xj = Xr.data() + j * b;
-      std::fill(acc.begin(), acc.end(), 0.0);
-      for (int p = outer[j]; p < outer[j + 1]; ++p) {
-        const Eigen::Index i = inner[p];
-        const double v = val[p];
-        if (i == j) {
-          for (int q = 0; q < b; ++q) acc[q] += v * xj[q];
-        } else {
-          const double* xi = Xr.data() + i * b;
-          double* yi = mine->data() + i * b;
-          for (int q = 0; q < b; ++q) {
-            acc[q] += v * xi[q];
-            yi[q] += v * xj[q];
-          }
-        }
+    const int t = threads > 1 ? omp_get_thread_num() : 0;
+    const Eigen::Index j0 = cut[size_t(t)], j1 = cut[size_t(t) + 1];
+    for (Eigen::Index i = j0; i < j1; ++i)
+      for (int q = 0; q < b; ++q) {
+        Xr(i, q) = X(i, q);
+        Yr(i, q) = 0.0;
       }
-      double* yj = (threads > 1 ? Yr.data() : mine->data()) + j * b;
-      for (int q = 0; q < b; ++q) yj[q] += acc[q];
+    Eigen::Index last = j1;  // one past the largest row index of this thread's entries
+    for (int p = outer[j0]; p < outer[j1]; ++p) last = std::max<Eigen::Index>(last, inner[p] + 1);
+    spill_end[size_t(t)] = last;
+    spill[size_t(t)].assign(size_t(last - j1) * size_t(b), 0.0);
+#pragma omp barrier
+    kernel(outer, inner, val, j0, j1, Xr.data(), Yr.data(), spill[size_t(t)].data(), b);
+#pragma omp barrier
+    // Add the spills of the threads before this one (only they reach rows >= their own end) that
+    // overlap this thread's rows, in thread order, then copy the rows out column-major.
+    for (int u = 0; u < t; ++u) {
+      const Eigen::Index e = cut[size_t(u) + 1];
+      const Eigen::Index r0 = std::max(j0, e), r1 = std::min(j1, spill_end[size_t(u)]);
+      const double* sp = spill[size_t(u)].data();
+      for (Eigen::Index i = r0; i < r1; ++i)
+        for (int q = 0; q < b; ++q) Yr(i, q) += sp[(i - e) * b + q];
     }
+    for (int q = 0; q < b; ++q)
+      for (Eigen::Index i = j0; i < j1; ++i) Y(i, q) = Yr(i, q);
   }
-  for (const RowMat& s : scatter) Yr += s;
-  return Mat(Yr);
+  return Y;
+}
+
+// Dense products of the tall blocks (n rows: Krylov basis, Ritz vectors) with small matrices, split
+// over the OpenMP threads by fixed chunks of rows, each chunk one serial Eigen product inside the
+// parallel region. Eigen's own parallel product, on these shapes, held about 115 MB more memory
+// on the solid strip of issue #20 (291 600 rows). A^T B sums the chunks' partial products in chunk
+// order, so both results are independent of the thread count.
+constexpr Eigen::Index kRowChunk = 8192;
+
+// A C for A n x m (m small) and C m x k.
+Mat tall_times(const Eigen::Ref<const Mat>& A, const Eigen::Ref<const Mat>& C) {
+  const Eigen::Index n = A.rows(), chunks = (n + kRowChunk - 1) / kRowChunk;
+  Mat Y(n, C.cols());
+  if (n * C.cols() * std::max<Eigen::Index>(1, A.cols()) < 2000000) {
+    Y.noalias() = A * C;
+    return Y;
+  }
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index c = 0; c < chunks; ++c) {
+    const Eigen::Index r0 = c * kRowChunk, rows = std::min(kRowChunk, n - r0);
+    Y.middleRows(r0, rows).noalias() = A.middleRows(r0, rows) * C;
+  }
+  return Y;
+}
+
+// A^T B for A n x m and B n x k (m, k small).
+Mat tall_inner(const Eigen::Ref<const Mat>& A, const Eigen::Ref<const Mat>& B) {
+  const Eigen::Index n = A.rows(), chunks = (n + kRowChunk - 1) / kRowChunk;
+  if (n * A.cols() * B.cols() < 2000000) return A.transpose() * B;
+  std::vector<Mat> part(static_cast<size_t>(chunks));
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index c = 0; c < chunks; ++c) {
+    const Eigen::Index r0 = c * kRowChunk, rows = std::min(kRowChunk, n - r0);
+    part[size_t(c)].noalias() = A.middleRows(r0, rows).transpose() * B.middleRows(r0, rows);
+  }
+  Mat G = std::move(part[0]);
+  for (size_t c = 1; c < part.size(); ++c) G += part[c];
+  return G;
 }
 
 Mat mprod(const SpMat& M, const Mat& X) { return sym_lower_times(M, X); }
@@ -431,16 +513,17 @@ void orthonormalize(const SpMat& M, const Eigen::Ref<const Mat>& B, const Mat& L
   Mat MW = mprod(M, W);
   for (int pass = 0; pass < 2; ++pass) {
     if (L.cols() > 0) {
-      const Mat c = L.transpose() * MW;
-      W.noalias() -= L * c;
+      const Mat c = tall_inner(L, MW);
+      W -= tall_times(L, c);
     }
     if (m > 0) {
-      const Mat c = B.transpose() * MW;
-      W.noalias() -= B * c;
+      const Mat c = tall_inner(B, MW);
+      W -= tall_times(B, c);
       Cb.noalias() += c * R;
     }
     if (L.cols() > 0 || m > 0) MW = mprod(M, W);
-    const Mat G = 0.5 * (W.transpose() * MW + MW.transpose() * W);
+    const Mat WtMW = tall_inner(W, MW);
+    const Mat G = 0.5 * (WtMW + WtMW.transpose());
     Eigen::SelfAdjointEigenSolver<Mat> es(G);
     const Eigen::VectorXd sv = es.eigenvalues().cwiseMax(0.0);
     const double smax = sv.maxCoeff();
@@ -456,8 +539,9 @@ void orthonormalize(const SpMat& M, const Eigen::Ref<const Mat>& B, const Mat& L
         lost.push_back(q);
       }
     }
-    W = W * (U * Sinv);
-    MW = MW * (U * Sinv);
+    const Mat T = U * Sinv;
+    W = tall_times(W, T);
+    MW = tall_times(MW, T);
     R = (S * U.transpose()) * R;  // rows of lost directions are zero
     for (int q : lost) {
       Eigen::VectorXd z = random_block(W.rows(), 1, rng).col(0);
@@ -481,7 +565,6 @@ void orthonormalize(const SpMat& M, const Eigen::Ref<const Mat>& B, const Mat& L
 struct BlockLanczosResult {
   Eigen::VectorXd nu;  // descending (largest first): the lowest lambda first
   Mat X;               // Ritz vectors, M-orthonormal
-  Mat CX;              // C X from the Krylov relation (not used for the eigenpairs)
   int steps = 0;       // block steps (one block solve each)
   int restarts = 0;
   bool converged = false;
@@ -529,8 +612,7 @@ BlockLanczosResult block_lanczos(const CholmodShiftInvert& op, const SpMat& M, c
     if (ok || out.steps >= max_steps) {
       out.converged = ok;
       out.nu = theta;
-      out.X = V.leftCols(known) * Y;
-      out.CX = out.X * theta.asDiagonal() + V.middleCols(known, b) * resid;
+      out.X = tall_times(V.leftCols(known), Y);
       return out;
     }
     if (m + b > capacity) {  // thick restart: the k best Ritz vectors and the newest block
@@ -538,7 +620,7 @@ BlockLanczosResult block_lanczos(const CholmodShiftInvert& op, const SpMat& M, c
       const Mat Yk = es.eigenvectors().rightCols(k).rowwise().reverse();
       const Eigen::VectorXd tk = es.eigenvalues().tail(k).reverse();
       const Mat Bk = H.block(known, 0, b, known) * Yk;
-      const Mat Xk = V.leftCols(known) * Yk;
+      const Mat Xk = tall_times(V.leftCols(known), Yk);
       const Mat Vnew = V.middleCols(known, b);
       V.leftCols(k) = Xk;
       V.middleCols(k, b) = Vnew;
@@ -646,7 +728,7 @@ void finish(const SpMat& K, const SpMat& M, double sigma, EigenResult& r,
   }
   // eps |x|^T |K| |x| (summed in residuals_extended's pass over K: no |K| copy next to the factor).
   r.roundoff_levels = std::numeric_limits<double>::epsilon() * abs_energy;
-  r.orthogonality_error = (X.transpose() * MX - Eigen::MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff();
+  r.orthogonality_error = (tall_inner(X, MX) - Eigen::MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff();
   r.eigenvalues = lam;
   r.vectors = std::move(X);
   for (int k = 0; k < n; ++k)
@@ -835,25 +917,25 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
       const Eigen::MatrixXd& X = r.vectors;
       const Eigen::MatrixXd MX = sym_lower_times(M, X);
       const Eigen::MatrixXd Y = op.solve(MX);
-      const Eigen::MatrixXd Kp = Y.transpose() * sym_lower_times(K, Y);
-      const Eigen::MatrixXd Mp = Y.transpose() * sym_lower_times(M, Y);
+      const Eigen::MatrixXd Kp = tall_inner(Y, sym_lower_times(K, Y));
+      const Eigen::MatrixXd Mp = tall_inner(Y, sym_lower_times(M, Y));
       Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ritz(0.5 * (Kp + Kp.transpose()),
                                                                      0.5 * (Mp + Mp.transpose()));
       if (ritz.info() != Eigen::Success) throw SolverError("Rayleigh-Ritz refinement failed");
       r.eigenvalues = ritz.eigenvalues();
-      r.vectors = Y * ritz.eigenvectors();
+      r.vectors = tall_times(Y, ritz.eigenvectors());
     }
   };
   // Rayleigh-Ritz on the current block without a solve (ascending), for refinement_steps = 0.
   auto rayleigh_ritz = [&] {
     const Eigen::MatrixXd& X = r.vectors;
-    const Eigen::MatrixXd Kp = X.transpose() * sym_lower_times(K, X);
-    const Eigen::MatrixXd Mp = X.transpose() * sym_lower_times(M, X);
+    const Eigen::MatrixXd Kp = tall_inner(X, sym_lower_times(K, X));
+    const Eigen::MatrixXd Mp = tall_inner(X, sym_lower_times(M, X));
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ritz(0.5 * (Kp + Kp.transpose()),
                                                                    0.5 * (Mp + Mp.transpose()));
     if (ritz.info() != Eigen::Success) throw SolverError("Rayleigh-Ritz failed");
     r.eigenvalues = ritz.eigenvalues();
-    r.vectors = X * ritz.eigenvectors();
+    r.vectors = tall_times(X, ritz.eigenvectors());
   };
   refine(s.refinement_steps);
   if (s.refinement_steps == 0) {

@@ -105,6 +105,36 @@ TEST(EigenBlock, BlockProductEqualsColumnByColumn) {
   }
 }
 
+// The same on a large matrix with a scattered pattern (40 000 rows; each column's diagonal, two
+// neighbours and six rows drawn anywhere below it), so that the product runs on the OpenMP threads
+// and a thread's entries reach rows of every later thread (the spill blocks); block widths on both
+// sides of the template range (1-16) and the one-column case.
+TEST(EigenBlock, BlockProductOnThreadsEqualsColumnByColumnForAScatteredPattern) {
+  const int n = 40000;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Eigen::Triplet<double>> t;
+  for (int j = 0; j < n; ++j) {
+    t.emplace_back(j, j, 4.0 + u(rng));
+    for (int d = 1; d <= 2 && j + d < n; ++d) t.emplace_back(j + d, j, u(rng));
+    if (j + 3 < n) {
+      std::uniform_int_distribution<int> row(j + 3, n - 1);
+      for (int r = 0; r < 6; ++r) t.emplace_back(row(rng), j, u(rng));
+    }
+  }
+  SpMat A(n, n);
+  A.setFromTriplets(t.begin(), t.end());  // duplicates summed: still lower, sorted
+  for (const int b : {1, 5, 13, 16, 19}) {
+    Eigen::MatrixXd X(n, b);
+    for (Eigen::Index q = 0; q < X.size(); ++q) X.data()[q] = u(rng);
+    const Eigen::MatrixXd Y = symmetric_lower_product(A, X);
+    for (int c = 0; c < b; ++c) {
+      const Eigen::VectorXd y = A.selfadjointView<Eigen::Lower>() * X.col(c);
+      EXPECT_LE((Y.col(c) - y).norm(), 1e-13 * y.norm()) << "b " << b << ", column " << c;
+    }
+  }
+}
+
 // One pattern, other values: the second solve takes the first one's analysis (analyses 1, reuses 1)
 // and its eigenpairs are bit-identical to a solve that analyses afresh (the same ordering and
 // supernodes give the same numeric factor). Scaling K by 2 scales the eigenvalues by 2 (to their
