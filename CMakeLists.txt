@@ -53,6 +53,10 @@ get_target_property(_ceres_links Ceres::ceres INTERFACE_LINK_LIBRARIES)
 list(FILTER _ceres_links EXCLUDE REGEX "lib(f77blas|atlas)\\.so")
 set_target_properties(Ceres::ceres PROPERTIES INTERFACE_LINK_LIBRARIES "${_ceres_links}")
 find_package(NLopt REQUIRED)    # constrained design optimisation
+# LAPACK (dgetrf/dgetrs of the harmonic-balance continuation, aeroelastic/dense_lu.hpp): the
+# liblapack.so.3 it links by SONAME is the system's alternative at run time (OpenBLAS's; the
+# link-time liblapack.so may point to ATLAS, whose SONAME is the same).
+find_package(LAPACK REQUIRED)
 find_library(GMSH_LIB gmsh REQUIRED)
 find_path(GMSH_INC gmsh.h REQUIRED)
 find_library(CHOLMOD_LIB cholmod REQUIRED)

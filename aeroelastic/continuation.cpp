@@ -9,7 +9,9 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "aeroelastic/dense_lu.hpp"
 #include "aeroelastic/floquet.hpp"
+#include "modal/blas_threads.hpp"
 
 namespace halewing::aeroelastic {
 
@@ -276,7 +278,7 @@ class Tracer {
                Eigen::VectorXd* tangent_out = nullptr) {
     Eigen::MatrixXd& J = Jc_;
     Eigen::MatrixXd& A = Ac_;
-    Eigen::PartialPivLU<Eigen::MatrixXd>& lu = luc_;
+    DenseLU& lu = luc_;
     if (J0)
       J = *J0;
     else
@@ -336,13 +338,14 @@ class Tracer {
   double eps_ref_ = 1.0;
   Eigen::MatrixXd JX_, Jc_, Ac_, At_;
   Eigen::VectorXd dw_, dU_;
-  Eigen::PartialPivLU<Eigen::MatrixXd> luc_, lut_;
+  DenseLU luc_, lut_;
 };
 
 }  // namespace
 
 Branch continue_limit_cycles(HarmonicBalance& hb, const HopfPoint& hopf, const ContinuationSettings& st) {
   st.validate();
+  const modal::ScopedBlasThreads one_blas_thread(1);  // the dgetrf of DenseLU (see ScopedBlasThreads)
   // The matrices here are a few hundred rows: Eigen's OpenMP-parallel products and LU only lose
   // on a shared machine (measured: LU of 464 x 464 0.32 s with the default threads at load 5,
   // 0.006-0.014 s with one), so one thread while tracing, the caller's setting restored after.

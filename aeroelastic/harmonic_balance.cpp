@@ -10,6 +10,9 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "aeroelastic/dense_lu.hpp"
+#include "modal/blas_threads.hpp"
+
 namespace halewing::aeroelastic {
 
 namespace {
@@ -273,6 +276,7 @@ Eigen::VectorXd HarmonicBalance::resize_coefficients(const Eigen::VectorXd& X, i
 
 HbNewtonResult solve_fixed_parameter(HarmonicBalance& hb, Eigen::VectorXd& X, double& omega, int phase_state,
                                      int max_iterations, double tol) {
+  const modal::ScopedBlasThreads one_blas_thread(1);  // the dgetrf of DenseLU (see ScopedBlasThreads)
   HbNewtonResult res;
   const int U = hb.unknowns();
   Eigen::MatrixXd JX, J(U + 1, U + 1);
@@ -287,7 +291,7 @@ HbNewtonResult solve_fixed_parameter(HarmonicBalance& hb, Eigen::VectorXd& X, do
     J(U, hb.sin_index(1, phase_state)) = 1.0;
     rhs.head(U) = -R;
     rhs(U) = -X(hb.sin_index(1, phase_state));
-    const Eigen::VectorXd dz = J.partialPivLu().solve(rhs);
+    const Eigen::VectorXd dz = DenseLU(J).solve(rhs);
     if (!dz.allFinite()) return res;
     X += dz.head(U);
     omega += dz(U);

@@ -20,7 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/blas_threads.hpp"
+#include "modal/blas_threads.hpp"
 #include "app/command.hpp"
 #include "io/atomic_file.hpp"
 #include "io/format.hpp"
@@ -191,7 +191,7 @@ int run_compare(const CompareArgs& a) {
   };
   progress.on_workers = [](int workers, int threads) {
     // The BLAS inside each factorization gets the same share (OpenBLAS's setting is process-wide).
-    if (workers > 1) app::set_blas_threads(threads);
+    if (workers > 1) modal::set_blas_threads(threads);
   };
   const std::vector<modal::BeamTheoryComparison> solved =
       modal::solve_comparisons(tasks, modes, stiffness, kLabels, a.jobs, progress);

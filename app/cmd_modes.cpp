@@ -11,7 +11,7 @@
 #include <iostream>
 #include <thread>
 
-#include "app/blas_threads.hpp"
+#include "modal/blas_threads.hpp"
 #include "app/command.hpp"
 #include "io/atomic_file.hpp"
 #include "io/model_input.hpp"
@@ -91,7 +91,7 @@ int run_modes(const ModesArgs& a) {
     // says otherwise (OMP_NUM_THREADS, OPENBLAS_NUM_THREADS).
     if (const int local = parallel::ranks_on_this_node(); local > 1) {
       const int share = std::max(1, int(std::thread::hardware_concurrency()) / local);
-      if (!std::getenv("OPENBLAS_NUM_THREADS")) app::set_blas_threads(share);
+      if (!std::getenv("OPENBLAS_NUM_THREADS")) modal::set_blas_threads(share);
       if (!std::getenv("OMP_NUM_THREADS")) omp_set_num_threads(share);
     }
     parallel::PetscSolveInfo info;

@@ -14,7 +14,7 @@
 #include <optional>
 #include <sstream>
 
-#include "app/blas_threads.hpp"
+#include "modal/blas_threads.hpp"
 #include "app/command.hpp"
 #include "io/atomic_file.hpp"
 #include "io/design_output.hpp"  // write_sweep_contours: design maps of two-key sweeps
@@ -198,7 +198,7 @@ int run_sweep(const SweepArgs& a) {
               << threads << " threads\n";
     progress(0, 0, total);
     // The BLAS inside each factorization gets the same share (OpenBLAS's setting is process-wide).
-    if (workers > 1) app::set_blas_threads(threads);
+    if (workers > 1) modal::set_blas_threads(threads);
   };
   settings.on_point = progress;
   const modal::ModelBuilder build = [&](const modal::SweepSetting& point) { return io::read_model(a.model, point); };
@@ -209,7 +209,7 @@ int run_sweep(const SweepArgs& a) {
   if (parallel::started() && parallel::size() > 1) {
     if (parallel::rank() != 0) {
       settings.on_start = [](int workers, int threads) {
-        if (workers > 1) app::set_blas_threads(threads);
+        if (workers > 1) modal::set_blas_threads(threads);
       };
       settings.on_point = nullptr;
     } else {

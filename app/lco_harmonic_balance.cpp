@@ -136,11 +136,15 @@ int run_lco_harmonic_balance(const io::AeroInput& in, const std::string& input, 
       out_opt.empty() ? std::filesystem::path("out") / in.name : std::filesystem::path(out_opt);
   io::StagedDirectory stage(dir);
   io::write_file_atomic(stage.path() / "bifurcation.csv", [&](std::ostream& os) {
-    // branch: the direction of the branch in U at the point (up: U increases along the arclength).
+    // branch: the direction of the branch in U at the point (up: U increases along the arclength);
+    // at a located fold, where dU/ds = 0 and its computed sign is round-off, the direction of the
+    // segment that ends there.
     os << "branch,speed_m_s,midspan_rms_mm,status,stable,harmonics,frequency_hz,midspan_mean_mm,midspan_peak_mm,fold,"
           "floquet_max_modulus,hill_max_real,floquet_trivial_error,floquet_steps,floquet_reliable\n";
+    bool up = true;
     for (const auto& p : br.points) {
-      os << (p.tangent_parameter >= 0 ? "up" : "down") << "," << num(p.parameter) << "," << num(p.output_rms * 1e3)
+      if (!p.fold) up = p.tangent_parameter >= 0;
+      os << (up ? "up" : "down") << "," << num(p.parameter) << "," << num(p.output_rms * 1e3)
          << ",lco," << (p.stability_known ? (p.stable ? "true" : "false") : "") << "," << hb.harmonics() << ","
          << num(p.omega / (2 * kPi)) << "," << num(p.output_mean * 1e3) << "," << num(p.output_peak * 1e3) << ","
          << (p.fold ? 1 : 0) << "," << num(p.floquet_max_modulus) << "," << num(p.hill_max_real) << ","

@@ -37,7 +37,7 @@
 #include <streambuf>
 #include <thread>
 
-#include "app/blas_threads.hpp"
+#include "modal/blas_threads.hpp"
 #include "app/command.hpp"
 #include "fem/errors.hpp"
 #include "io/atomic_file.hpp"
@@ -236,7 +236,7 @@ int main(int argc, char** argv) {
   try {
     CLI::App app{"halewing: flexible HALE wing from geometry to flutter"};
     app.set_version_flag("--version", std::string("halewing ") + HALEWING_VERSION + "\nBLAS (dgemm_): " +
-                                          app::blas_library());
+                                          modal::blas_library());
     app.require_subcommand(1);
     for (auto& [name, setup] : app::registry()) setup(app);
     try {
