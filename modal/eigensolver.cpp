@@ -456,6 +456,7 @@ Mat sym_lower_times(const SpMat& A, const Mat& X) {
 // parallel region. Eigen's own parallel product, on these shapes, held about 115 MB more memory
 // on the solid strip of issue #20 (291 600 rows). A^T B sums the chunks' partial products in chunk
 // order, so both results are independent of the thread count.
+// Products under about 2e6 multiply-adds (a few ms) stay one serial Eigen product.
 constexpr Eigen::Index kRowChunk = 8192;
 
 // A C for A n x m (m small) and C m x k.

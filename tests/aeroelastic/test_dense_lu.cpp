@@ -10,9 +10,10 @@
 
 using namespace halewing;
 
-// A nonsymmetric 466 x 466 system (the size of the N = 5 continuation) with a condition number of
-// about 1e3: both solutions agree to round-off times the condition number, and the residual of
-// the LAPACK one is round-off.
+// A nonsymmetric 466 x 466 system (the size of the N = 5 continuation; uniform entries plus 30 on
+// the diagonal: 2-norm condition number 3.5). Partial pivoting is backward stable, so the residual
+// is round-off, n eps ||A|| ||x|| = 5e-14 of it at most here, and the two solutions differ by at
+// most the condition number times that (2e-13): the bounds below are 1e-13 and 1e-12.
 TEST(DenseLU, SolvesAsEigensPartialPivLU) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
