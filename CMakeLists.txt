@@ -60,6 +60,8 @@ find_package(LAPACK REQUIRED)
 find_library(GMSH_LIB gmsh REQUIRED)
 find_path(GMSH_INC gmsh.h REQUIRED)
 find_library(CHOLMOD_LIB cholmod REQUIRED)
+# SuiteSparse_config (the allocator hooks the eigensolver sets for huge pages) lives in its own library.
+find_library(SUITESPARSECONFIG_LIB suitesparseconfig REQUIRED)
 find_path(CHOLMOD_INC cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 # Optional PETSc + SLEPc + MPI modal backend (parallel/, docs/parallel.md): on by default when
 # pkg-config finds both packages; without them the build and every other test stay as they are.

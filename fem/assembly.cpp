@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "fem/element.hpp"
+#include "fem/huge_pages.hpp"
 #include "fem/tie.hpp"
 
 namespace halewing::fem {
@@ -100,7 +101,9 @@ double scale_of(const std::vector<double>& v, int s) { return v.empty() ? 1.0 : 
 // and the shifted matrix K - sigma M have the same values to the last bit.
 void drop_exact_zeros(Eigen::SparseMatrix<double>& A) {
   A.prune([](Eigen::Index, Eigen::Index, const double& v) { return v != 0.0; });
-  A.data().squeeze();
+  Eigen::SparseMatrix<double> packed;  // squeeze() would copy into arrays not advised for huge pages
+  copy_with_huge_pages(A, packed);
+  A.swap(packed);
 }
 
 }  // namespace
@@ -384,6 +387,8 @@ SparsityPattern::SparsityPattern(const Model& model, const std::vector<int>& ele
       outer[0] = 0;
       for (int j = 0; j < nred; ++j) outer[j + 1] = outer[j] + count[j];
       A.data().resize(outer[nred]);
+      advise_huge_pages(A.valuePtr(), size_t(outer[nred]) * sizeof(double));
+      advise_huge_pages(A.innerIndexPtr(), size_t(outer[nred]) * sizeof(int));
       std::fill(A.valuePtr(), A.valuePtr() + outer[nred], 0.0);
     }
   }
@@ -570,8 +575,8 @@ AssembledSystem Assembler::assemble(const Model& changed, const SectionScales& s
   }
   AssembledSystem sys;
   sys.dofs = dofs_;
-  sys.K = pattern_.zero_matrix();
-  sys.M = sys.K;
+  copy_with_huge_pages(pattern_.zero_matrix(), sys.K);
+  copy_with_huge_pages(sys.K, sys.M);
   Fill f;
   f.sections = &changed.sections;
   f.point_masses = &changed.point_masses;
@@ -592,8 +597,8 @@ SectionMatrices Assembler::section_matrices(int s, const Section& properties) co
   std::vector<Section> sections = model_.sections;
   sections[s] = properties;
   SectionMatrices out;
-  out.K = pattern_.zero_matrix();
-  out.M = out.K;
+  copy_with_huge_pages(pattern_.zero_matrix(), out.K);
+  copy_with_huge_pages(out.K, out.M);
   Fill f;
   f.sections = &sections;
   f.only_section = s;
@@ -609,7 +614,7 @@ AssembledSystem assemble(const Model& model) {
   // One use: the pattern's arrays become K's (no copy kept), and the DOF map moves into the result.
   AssembledSystem sys;
   sys.K.swap(a.pattern_.pattern_);  // Eigen 3.4's SparseMatrix has no move assignment: std::move copied
-  sys.M = sys.K;                    // M is filled on K's pattern, then drops its exact zeros
+  copy_with_huge_pages(sys.K, sys.M);  // M is filled on K's pattern, then drops its exact zeros
   Assembler::Fill f;
   f.sections = &model.sections;
   f.point_masses = &model.point_masses;

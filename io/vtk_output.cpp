@@ -110,6 +110,9 @@ void write_modes_vtk(const std::filesystem::path& dir, const fem::Model& model, 
     writer->SetDataModeToAppended();
     writer->EncodeAppendedDataOff();
     writer->SetCompressorTypeToZLib();
+    // zlib's fastest level: on the 291 600-DOF solid strip (10 modes, 27 MB written) the files take
+    // 0.68 s instead of 1.15-1.46 s at VTK's default level 5, for 2.4 % more bytes.
+    writer->SetCompressionLevel(1);
     if (writer->Write() != 1) throw std::runtime_error("VTK could not write " + (dir / "modes" / name).string());
     ap.commit();
     pvd << "    <DataSet timestep=\"" << (k + 1) << "\" group=\"\" part=\"0\" file=\"modes/" << name << "\"/>\n";

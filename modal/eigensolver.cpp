@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -22,6 +23,7 @@
 #include <vector>
 
 #include "fem/errors.hpp"
+#include "fem/huge_pages.hpp"
 
 namespace halewing::modal {
 
@@ -58,19 +60,140 @@ using Mat = Eigen::MatrixXd;
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// An uninitialised n x b block advised for huge pages before its first write (fem/huge_pages.hpp):
+// the Krylov blocks and their products, about 30 MB each on the strip, are made and freed in every
+// block step.
+template <class Matrix = Eigen::MatrixXd>
+Matrix fresh_block(Eigen::Index n, Eigen::Index b) {
+  Matrix X(n, b);
+  fem::advise_huge_pages(X.data(), size_t(n) * size_t(b) * sizeof(double));
+  return X;
+}
+
+// CHOLMOD's large blocks (the factor's values and indices: 0.9 GB on the solid strip of issue #20)
+// advised for transparent huge pages (fem/huge_pages.hpp): 220 000 fewer page faults in the
+// numeric factorization. glibc returns blocks this large untouched, so the advice comes first.
+void* huge_malloc(size_t n) {
+  void* p = std::malloc(n);
+  fem::advise_huge_pages(p, n);
+  return p;
+}
+void* huge_calloc(size_t n, size_t size) {
+  void* p = std::calloc(n, size);
+  fem::advise_huge_pages(p, n * size);
+  return p;
+}
+void* huge_realloc(void* q, size_t n) {
+  void* p = std::realloc(q, n);
+  fem::advise_huge_pages(p, n);
+  return p;
+}
+void use_huge_pages_in_cholmod() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    SuiteSparse_config.malloc_func = huge_malloc;
+    SuiteSparse_config.calloc_func = huge_calloc;
+    SuiteSparse_config.realloc_func = huge_realloc;
+  });
+}
+
+// METIS nested dissection of a symmetric pattern (lower triangle, CSC, sorted rows) through its
+// supervariables: runs of consecutive columns with one and the same pattern of the full symmetric
+// matrix, as the 3 (solid) or 6 (shell) DOFs of a mesh node have. METIS then orders a graph of a
+// third or a sixth of the vertices and a ninth or a 36th of the edges: on the solid strip of issue
+// #20 (291 600 DOFs, 97 200 nodes) the ordering took 2 s of the 2.3 s that cholmod_analyze spent
+// on the DOF graph. Returns the DOF permutation (each supervariable's columns kept together, in
+// their order), or nothing when the pattern has no supervariables to speak of (fewer than 1.5
+// columns each) or METIS fails: the caller then orders the DOF graph itself.
+std::vector<int> metis_on_supervariables(const int* ap, const int* ai, Eigen::Index n, cholmod_common* c) {
+  // A hash of each column's full pattern (its lower part and the row of the upper part), summed
+  // over the row indices, with the column count; equal hashes of consecutive columns are compared
+  // entry by entry before they are merged, so a hash collision only costs a comparison.
+  auto mix = [](std::uint64_t x) {
+    x += 0x9e3779b97f4a7c15ULL;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+  };
+  std::vector<std::uint64_t> hash(static_cast<size_t>(n), 0);
+  std::vector<int> count(static_cast<size_t>(n), 0);
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (int q = ap[j]; q < ap[j + 1]; ++q) {
+      const int i = ai[q];
+      hash[size_t(j)] += mix(std::uint64_t(i));
+      ++count[size_t(j)];
+      if (i != j) {
+        hash[size_t(i)] += mix(std::uint64_t(j));
+        ++count[size_t(i)];
+      }
+    }
+  // Columns j and j + 1 have the same full pattern when their hashes and counts agree and (the exact
+  // test) the lower part of j equals the lower part of j + 1 with j + 1 added in front: j + 1's upper
+  // part then is j's upper part plus j itself, which the hash of the whole pattern has confirmed.
+  auto same = [&](Eigen::Index j) {
+    const Eigen::Index k = j + 1;
+    if (hash[size_t(j)] != hash[size_t(k)] || count[size_t(j)] != count[size_t(k)]) return false;
+    const int nj = ap[j + 1] - ap[j], nk = ap[k + 1] - ap[k];
+    if (nj != nk + 1 || nj < 2 || ai[ap[j]] != j || ai[ap[j] + 1] != k) return false;
+    return std::equal(ai + ap[j] + 1, ai + ap[j + 1], ai + ap[k]);
+  };
+  std::vector<int> group(static_cast<size_t>(n));  // supervariable of each column (ascending)
+  std::vector<int> first;             // first column of each supervariable
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (j == 0 || !same(j - 1)) first.push_back(int(j));
+    group[size_t(j)] = int(first.size()) - 1;
+  }
+  const Eigen::Index ng = Eigen::Index(first.size());
+  first.push_back(int(n));
+  if (ng < 1 || 2 * n < 3 * ng) return {};
+  // The supervariable graph's lower triangle: the rows of each group's first column, as groups.
+  std::vector<int> gp(size_t(ng) + 1, 0), gi;
+  gi.reserve(size_t(ap[n]) / 4);
+  for (Eigen::Index g = 0; g < ng; ++g) {
+    const int j = first[size_t(g)];
+    int last = -1;
+    for (int q = ap[j]; q < ap[j + 1]; ++q) {
+      const int h = group[size_t(ai[q])];
+      if (h != last) gi.push_back(h);
+      last = h;
+    }
+    gp[size_t(g) + 1] = int(gi.size());
+  }
+  cholmod_sparse G{};
+  G.nrow = G.ncol = size_t(ng);
+  G.nzmax = gi.size();
+  G.p = gp.data();
+  G.i = gi.data();
+  G.stype = -1;
+  G.itype = CHOLMOD_INT;
+  G.xtype = CHOLMOD_PATTERN;
+  G.dtype = CHOLMOD_DOUBLE;
+  G.sorted = 1;
+  G.packed = 1;
+  std::vector<int> gperm(static_cast<size_t>(ng));
+  if (!cholmod_metis(&G, nullptr, 0, 0, gperm.data(), c)) return {};
+  std::vector<int> perm;
+  perm.reserve(size_t(n));
+  for (Eigen::Index k = 0; k < ng; ++k)
+    for (int j = first[size_t(gperm[size_t(k)])]; j < first[size_t(gperm[size_t(k)]) + 1]; ++j) perm.push_back(j);
+  return perm;
+}
+
 // (K - sigma M)^{-1} through one CHOLMOD supernodal Cholesky factorization, called through CHOLMOD's
 // own interface rather than Eigen's wrapper so that
 //  - K - sigma M is formed, permuted, as the one matrix CHOLMOD factorizes without a copy of its own
 //    (see set_shift), and freed right after the factorization: no matrix copy is alive while the
 //    factor is in use;
-//  - the fill-reducing ordering is chosen (METIS nested dissection: see docs/performance.md for the
-//    measurements against AMD; EigenSettings::ordering = [solver] ordering chooses another);
+//  - the fill-reducing ordering is chosen (METIS nested dissection of the nodes' graph: see
+//    docs/performance.md for the measurements against AMD; EigenSettings::ordering = [solver]
+//    ordering chooses another);
 //  - blocks of right-hand sides are solved together (BLAS-3 on the supernodes) with reused workspace.
 class CholmodShiftInvert {
  public:
   using Scalar = double;
   CholmodShiftInvert(const SpMat& K, const SpMat& M, Ordering ordering, SymbolicReuse* reuse = nullptr)
       : K_(K), M_(M), ordering_(ordering), reuse_(reuse) {
+    use_huge_pages_in_cholmod();
     cholmod_start(&c_);
     c_.supernodal = CHOLMOD_SUPERNODAL;
     c_.final_ll = 1;
@@ -95,8 +218,9 @@ class CholmodShiftInvert {
 
   Eigen::Index rows() const { return K_.rows(); }
   Eigen::Index cols() const { return K_.cols(); }
-  // Factorizes P = A(p, p), A = K - sigma M, for a fill-reducing permutation p (METIS and the
-  // elimination tree's postorder, from cholmod_analyze on A's pattern). P is built here, in CHOLMOD's
+  // Factorizes P = A(p, p), A = K - sigma M, for a fill-reducing permutation p (METIS on the
+  // supervariable graph, then the elimination tree's postorder from cholmod_analyze_p on A's
+  // pattern; that analysis is P's too). P is built here, in CHOLMOD's
   // lower-triangle form, straight from K and M, and factorized in its natural order: CHOLMOD then
   // takes it as it is (cholmod_factorize copies a permuted lower-triangle input twice, A2 = (PAP)^T
   // and A1 = A2^T, and a values array of A would have lived next to them). While the numeric
@@ -147,6 +271,13 @@ class CholmodShiftInvert {
         }
       }
     }
+    // The analysis of A with p, which becomes P's (below).
+    struct FreeFactor {
+      cholmod_common* c;
+      void operator()(cholmod_factor* f) const { cholmod_free_factor(&f, c); }
+    };
+    std::unique_ptr<cholmod_factor, FreeFactor> symbolic(nullptr, FreeFactor{&c_});
+    double symbolic_lnz = 0, symbolic_fl = 0;
     if (!L_) {  // the fill-reducing permutation, from A's pattern
       cholmod_sparse S{};
       S.nrow = S.ncol = size_t(n);
@@ -159,15 +290,34 @@ class CholmodShiftInvert {
       S.dtype = CHOLMOD_DOUBLE;
       S.sorted = 1;
       S.packed = 1;
-      cholmod_factor* L0 = cholmod_analyze(&S, &c_);
+      cholmod_factor* L0 = nullptr;
+      if (ordering_ == Ordering::Metis) {
+        // METIS on the graph of the supervariables (the DOFs of a node), expanded, then CHOLMOD's
+        // postorder of the elimination tree on top (ordering CHOLMOD_GIVEN).
+        std::vector<int> given = metis_on_supervariables(ap, ai, n, &c_);
+        if (!given.empty()) {
+          const int nmethods = c_.nmethods, ordering = c_.method[0].ordering;
+          c_.nmethods = 1;
+          c_.method[0].ordering = CHOLMOD_GIVEN;
+          L0 = cholmod_analyze_p(&S, given.data(), nullptr, 0, &c_);
+          c_.nmethods = nmethods;
+          c_.method[0].ordering = ordering;
+        }
+      }
+      if (!L0) L0 = cholmod_analyze(&S, &c_);
       if (!L0) throw SolverError("CHOLMOD analysis failed (out of memory?)");
       const int* perm = static_cast<const int*>(L0->Perm);
       perm_.assign(perm, perm + n);
-      cholmod_free_factor(&L0, &c_);
+      symbolic.reset(L0);
+      symbolic_lnz = c_.lnz;
+      symbolic_fl = c_.fl;
     }
     // P = A(p, p), lower triangle: A(r, c) goes to P(max(r', c'), min(r', c')) with r' = pinv[r].
-    std::vector<int> Pp(static_cast<size_t>(n) + 1, 0), Pi(static_cast<size_t>(anz));
-    std::vector<double> Px(static_cast<size_t>(anz));
+    std::vector<int> Pp(static_cast<size_t>(n) + 1, 0);
+    const std::unique_ptr<int[]> Pi(new int[size_t(anz)]);  // uninitialised: advised before the fill
+    const std::unique_ptr<double[]> Px(new double[size_t(anz)]);
+    fem::advise_huge_pages(Pi.get(), size_t(anz) * sizeof(int));
+    fem::advise_huge_pages(Px.get(), size_t(anz) * sizeof(double));
     {
       std::vector<int> pinv(static_cast<size_t>(n));
       for (Eigen::Index i = 0; i < n; ++i) pinv[size_t(perm_[size_t(i)])] = int(i);
@@ -210,26 +360,27 @@ class CholmodShiftInvert {
     P.nrow = P.ncol = size_t(n);
     P.nzmax = size_t(anz);
     P.p = Pp.data();
-    P.i = Pi.data();
-    P.x = Px.data();
+    P.i = Pi.get();
+    P.x = Px.get();
     P.stype = -1;  // lower triangle
     P.itype = CHOLMOD_INT;
     P.xtype = CHOLMOD_REAL;
     P.dtype = CHOLMOD_DOUBLE;
     P.sorted = 1;
     P.packed = 1;
-    if (!L_) {  // P's symbolic analysis in its own (natural) order: P's elimination tree is postordered
-      const int nmethods = c_.nmethods, ordering = c_.method[0].ordering, postorder = c_.postorder;
-      c_.nmethods = 1;
-      c_.method[0].ordering = CHOLMOD_NATURAL;
-      c_.postorder = 0;
-      L_ = cholmod_analyze(&P, &c_);
-      c_.nmethods = nmethods;
-      c_.method[0].ordering = ordering;
-      c_.postorder = postorder;
-      if (!L_ || L_->ordering != CHOLMOD_NATURAL) throw SolverError("internal: CHOLMOD's natural-order analysis");
-      lnz = c_.lnz;
-      fl = c_.fl;
+    if (!L_) {
+      // A's analysis with p is P's in its natural order: P is A(p, p) and its elimination tree is
+      // postordered already, so etree, column counts and supernodes are the same (checked entry by
+      // entry against cholmod_analyze of P with the natural ordering: supernodes, their row
+      // patterns and every column count equal, on the solid strip and the shell strip). Only the
+      // factor's permutation changes, to the identity, which cholmod_factorize then takes as it is.
+      L_ = symbolic.release();
+      int* identity = static_cast<int*>(L_->Perm);
+      std::iota(identity, identity + n, 0);
+      if (L_->IPerm) std::iota(static_cast<int*>(L_->IPerm), static_cast<int*>(L_->IPerm) + n, 0);
+      L_->ordering = CHOLMOD_NATURAL;
+      lnz = symbolic_lnz;
+      fl = symbolic_fl;
       if (reuse_) {
         SymbolicReuse::Impl& k = reuse_->impl();
         std::lock_guard<std::mutex> lock(k.mutex);
@@ -292,7 +443,7 @@ class CholmodShiftInvert {
   }
   double scale = 1.0;
   Eigen::MatrixXd solve(const Eigen::MatrixXd& X) const {
-    Eigen::MatrixXd Y(X.rows(), X.cols());
+    Eigen::MatrixXd Y = fresh_block(X.rows(), X.cols());
     solve_block(X.data(), Y.data(), int(X.cols()));
     return Y;
   }
@@ -416,10 +567,10 @@ Mat sym_lower_times(const SpMat& A, const Mat& X) {
   for (int t = 1; t < threads; ++t)
     cut[size_t(t)] = std::upper_bound(outer, outer + n + 1, int(long(nnz) * t / threads)) - outer - 1;
   for (int t = 1; t <= threads; ++t) cut[size_t(t)] = std::max(cut[size_t(t)], cut[size_t(t) - 1]);
-  RowMat Xr(n, b), Yr(n, b);
+  RowMat Xr = fresh_block<RowMat>(n, b), Yr = fresh_block<RowMat>(n, b);
   std::vector<std::vector<double>> spill(static_cast<size_t>(threads));
   std::vector<Eigen::Index> spill_end(size_t(threads), 0);  // spill t covers rows [cut[t + 1], spill_end[t])
-  Mat Y(n, b);
+  Mat Y = fresh_block(n, b);
 #pragma omp parallel num_threads(threads)
   {
     const int t = threads > 1 ? omp_get_thread_num() : 0;
@@ -462,7 +613,7 @@ constexpr Eigen::Index kRowChunk = 8192;
 // A C for A n x m (m small) and C m x k.
 Mat tall_times(const Eigen::Ref<const Mat>& A, const Eigen::Ref<const Mat>& C) {
   const Eigen::Index n = A.rows(), chunks = (n + kRowChunk - 1) / kRowChunk;
-  Mat Y(n, C.cols());
+  Mat Y = fresh_block(n, C.cols());
   if (n * C.cols() * std::max<Eigen::Index>(1, A.cols()) < 2000000) {
     Y.noalias() = A * C;
     return Y;
@@ -579,7 +730,7 @@ BlockLanczosResult block_lanczos(const CholmodShiftInvert& op, const SpMat& M, c
   const Eigen::Index n = op.rows();
   const int b = int(start.cols());
   capacity = std::max(capacity, want + 2 * b);
-  Mat V(n, capacity);
+  Mat V = fresh_block(n, capacity);
   Mat H = Mat::Zero(capacity, capacity);
   Mat MQ, Cb, R;
   orthonormalize(M, V.leftCols(0), locked, Mlocked, start, MQ, Cb, R, rng);
@@ -719,7 +870,18 @@ void finish(const SpMat& K, const SpMat& M, double sigma, EigenResult& r,
   r.residuals.resize(n);
   r.euclidean_residuals.resize(n);
   Eigen::VectorXd abs_energy;  // |x|^T |K| |x|
-  const Eigen::MatrixXd R = residuals_extended(K, M, X, lam, abs_energy);
+  Eigen::MatrixXd R = residuals_extended(K, M, X, lam, abs_energy);
+  // The Rayleigh quotient from the extended-precision residual: lambda + x^T (K x - lambda M x) for a
+  // mass-normalised x. The Rayleigh-Ritz eigenvalue before it carries the double rounding of x^T K x,
+  // up to eps |x|^T |K| |x| (roundoff_levels): on a solid strip whose K entries dwarf lambda M, the
+  // first mode's eigenvalue moved by 5e-7 of itself with nothing but the order of the factor's sums
+  // (another fill-reducing ordering). This quotient is the pair's own, to the extended precision of
+  // the residual, and its residual (R less the correction times M x) is the smaller one.
+  for (int k = 0; k < n; ++k) {
+    const double d = X.col(k).dot(R.col(k));
+    lam(k) += d;
+    R.col(k) -= d * MX.col(k);
+  }
   const Eigen::MatrixXd Y = apply_inverse(R);
   for (int k = 0; k < n; ++k) {
     const double denom = std::max(KX.col(k).norm(), std::abs(sigma) * MX.col(k).norm());
@@ -927,7 +1089,7 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
       r.vectors = tall_times(Y, ritz.eigenvectors());
     }
   };
-  // Rayleigh-Ritz on the current block without a solve (ascending), for refinement_steps = 0.
+  // Rayleigh-Ritz on the current block without a solve (ascending), for no refinement pass.
   auto rayleigh_ritz = [&] {
     const Eigen::MatrixXd& X = r.vectors;
     const Eigen::MatrixXd Kp = tall_inner(X, sym_lower_times(K, X));
@@ -938,8 +1100,12 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
     r.eigenvalues = ritz.eigenvalues();
     r.vectors = tall_times(X, ritz.eigenvectors());
   };
-  refine(s.refinement_steps);
-  if (s.refinement_steps == 0) {
+  // Passes: as asked, or 1 after the block method (its Ritz pairs converge together to the tolerance;
+  // a second pass moved no frequency by more than 6e-11 on the solid strip of issue #20 and 8e-12 on
+  // the shell strip example, with residuals of the same size) and 2 after Spectra.
+  const int passes = s.refinement_steps >= 0 ? s.refinement_steps : krylov_done ? 1 : 2;
+  refine(passes);
+  if (passes == 0) {
     if (eigs) {  // Spectra returns descending eigenvalues: sort
       // Spectra's lambda = sigma + 1/nu' of the scaled operator: lambda - sigma is scale times that.
       Eigen::VectorXd lam = (s.sigma + op.scale * (eigs->eigenvalues().array() - s.sigma)).matrix();
@@ -988,18 +1154,22 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
       } else {
         const int bc = 4, want = 2, cap = std::min(n - nb, 6 * bc);
         if (cap < want + 2 * bc) break;
-        // First to 1e-4: the question is only whether an eigenvalue lies in the window, and a pair
-        // converged to 1e-4 places its eigenvalue to ~1e-4 of nu. Only if one lies within 1e-3 of
-        // the window (or inside it) is the run repeated from the same start to 1e-8, for the
-        // vectors that join the block. (The solid strip of issue #20: 5 block steps instead of 9.)
+        // First to 1e-2: the question is only whether an eigenvalue lies in the window. A Ritz pair
+        // with ||C x - nu x|| <= tol nu has an eigenvalue of C within tol nu of its nu, so lambda - sigma
+        // is placed to about tol of itself (closer still: Ritz values converge with the square of the
+        // residual). Only if one lies within 10 tol of the window (or inside it) is the run repeated
+        // from the same start to 1e-8, for the vectors that join the block. On the solid strip of
+        // issue #20 the first eigenvalue outside the block lies at 2.9 times the window's: 4 block
+        // steps instead of 6 at 1e-4 (and 9 at 1e-8).
+        constexpr double kFirstTolerance = 1e-2;
         const Mat start_check = random_block(n, bc, rng);
-        BlockLanczosResult c = block_lanczos(op, M, X, MX, start_check, want, cap, 1e-4, 100, rng);
+        BlockLanczosResult c = block_lanczos(op, M, X, MX, start_check, want, cap, kFirstTolerance, 100, rng);
         if (!c.converged) break;
         {
           const double last = r.eigenvalues(s.modes - 1);
           bool near = false;
           for (int q = 0; q < int(c.nu.size()); ++q)
-            near = near || s.sigma + 1.0 / c.nu(q) <= last + 1e-3 * std::abs(last - s.sigma);
+            near = near || s.sigma + 1.0 / c.nu(q) <= last + 10 * kFirstTolerance * std::abs(last - s.sigma);
           if (!near) break;
         }
         c = block_lanczos(op, M, X, MX, start_check, want, cap, 1e-8, 100, rng);

@@ -52,7 +52,9 @@ struct EigenSettings {
   double tolerance = 1e-10;
   int max_iterations = 1000;
   int subspace = 0;          // Lanczos basis size; 0 = automatic (max(2 modes + 1, 20))
-  int refinement_steps = 2;  // inverse-iteration + Rayleigh-Ritz passes after Lanczos
+  // Inverse-iteration + Rayleigh-Ritz passes after Lanczos; -1 = automatic: 1 after the block method,
+  // 2 after Spectra's Lanczos.
+  int refinement_steps = -1;
   int dense_below = 150;     // dense solve for tiny systems (Spectra needs modes < n)
   // After Lanczos, a second short Lanczos run on the operator deflated by the modes found looks for
   // an eigenpair at or below the highest requested one that the first run missed (the second member
