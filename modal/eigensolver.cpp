@@ -24,6 +24,7 @@
 
 #include "fem/errors.hpp"
 #include "fem/huge_pages.hpp"
+#include "modal/blas_threads.hpp"
 
 namespace halewing::modal {
 
@@ -179,6 +180,10 @@ std::vector<int> metis_on_supervariables(const int* ap, const int* ai, Eigen::In
   return perm;
 }
 
+// Blocks of right-hand sides for models of at least this many DOFs are solved in two halves at once
+// (CholmodShiftInvert::solve_block); below it a solve takes milliseconds and stays one call.
+constexpr Eigen::Index kSplitSolveRows = 20000;
+
 // (K - sigma M)^{-1} through one CHOLMOD supernodal Cholesky factorization, called through CHOLMOD's
 // own interface rather than Eigen's wrapper so that
 //  - K - sigma M is formed, permuted, as the one matrix CHOLMOD factorizes without a copy of its own
@@ -209,8 +214,6 @@ class CholmodShiftInvert {
   }
   ~CholmodShiftInvert() {
     if (L_) cholmod_free_factor(&L_, &c_);
-    if (Y_) cholmod_free_dense(&Y_, &c_);
-    if (E_) cholmod_free_dense(&E_, &c_);
     cholmod_finish(&c_);
   }
   CholmodShiftInvert(const CholmodShiftInvert&) = delete;
@@ -409,27 +412,49 @@ class CholmodShiftInvert {
   }
   // Y = A^{-1} X for a column-major block of k vectors (X and Y may not alias): A = P^T L L^T P with
   // the permutation applied here (the factor is of P = A(p, p) in natural order).
+  // A large block is solved as two halves of its columns at once, one per thread, each through
+  // its own cholmod_common and workspace with OpenBLAS on one thread: a supernodal solve streams
+  // the whole factor through memory for a few flops per entry, and OpenBLAS's second thread gains
+  // nothing on those thin right-hand sides, so two halves on two cores read the factor side by side
+  // (the solid strip of issue #20: see docs/performance.md). The halves are fixed by k alone, so the
+  // result is the same on any number of threads.
   void solve_block(const double* x, double* y, int k) const {
     const auto t0 = Clock::now();
     const Eigen::Index n = rows();
     permuted_.resize(size_t(n) * size_t(k));
     for (int c = 0; c < k; ++c)
       for (Eigen::Index i = 0; i < n; ++i) permuted_[size_t(c * n + i)] = x[size_t(c * n + perm_[size_t(i)])];
-    cholmod_dense B{};
-    B.nrow = size_t(n);
-    B.ncol = size_t(k);
-    B.nzmax = B.nrow * B.ncol;
-    B.d = B.nrow;
-    B.x = permuted_.data();
-    B.xtype = CHOLMOD_REAL;
-    B.dtype = CHOLMOD_DOUBLE;
-    cholmod_dense* X = nullptr;
-    if (!cholmod_solve2(CHOLMOD_A, L_, &B, nullptr, &X, nullptr, &Y_, &E_, &c_) || !X)
-      throw SolverError("CHOLMOD solve failed");
-    const double* z = static_cast<const double*>(X->x);
-    for (int c = 0; c < k; ++c)
-      for (Eigen::Index i = 0; i < n; ++i) y[size_t(c * n + perm_[size_t(i)])] = z[size_t(c * n + i)];
-    cholmod_free_dense(&X, &c_);
+    const int parts = k >= 2 && n >= kSplitSolveRows ? 2 : 1;
+    const int cut[3] = {0, parts == 2 ? (k + 1) / 2 : k, k};
+    bool failed = false;
+    auto solve_part = [&](int part) {
+      const int c0 = cut[part], c1 = parts == 2 ? cut[part + 1] : k;
+      cholmod_dense B{};
+      B.nrow = size_t(n);
+      B.ncol = size_t(c1 - c0);
+      B.nzmax = B.nrow * B.ncol;
+      B.d = B.nrow;
+      B.x = permuted_.data() + size_t(c0) * size_t(n);
+      B.xtype = CHOLMOD_REAL;
+      B.dtype = CHOLMOD_DOUBLE;
+      Workspace& w = work_[part];
+      if (!cholmod_solve2(CHOLMOD_A, L_, &B, nullptr, &w.X, nullptr, &w.Y, &w.E, &w.c) || !w.X) {
+        failed = true;
+        return;
+      }
+      const double* z = static_cast<const double*>(w.X->x);
+      for (int c = c0; c < c1; ++c)
+        for (Eigen::Index i = 0; i < n; ++i) y[size_t(c * n + perm_[size_t(i)])] = z[size_t((c - c0) * n + i)];
+      cholmod_free_dense(&w.X, &w.c);  // not kept: the block's size changes between calls
+    };
+    if (parts == 1) {
+      solve_part(0);
+    } else {
+      const ScopedBlasThreads one_blas_thread(1);
+#pragma omp parallel for num_threads(2) schedule(static, 1)
+      for (int part = 0; part < 2; ++part) solve_part(part);
+    }
+    if (failed) throw SolverError("CHOLMOD solve failed");
     applications += k;
     ++block_solves;
     solve_seconds += seconds_since(t0);
@@ -462,8 +487,21 @@ class CholmodShiftInvert {
   cholmod_factor* L_ = nullptr;  // of P = A(p, p), natural order
   std::vector<int> perm_;        // p: row i of P is row perm_[i] of A
   mutable std::vector<double> permuted_;  // right-hand sides in P's order
-  mutable cholmod_dense* Y_ = nullptr;    // cholmod_solve2 workspace
-  mutable cholmod_dense* E_ = nullptr;
+  // cholmod_solve2's common, workspace and result, one set for each half of a split block.
+  struct Workspace {
+    cholmod_common c;
+    cholmod_dense *X = nullptr, *Y = nullptr, *E = nullptr;
+    Workspace() { cholmod_start(&c); }
+    ~Workspace() {
+      if (X) cholmod_free_dense(&X, &c);
+      if (Y) cholmod_free_dense(&Y, &c);
+      if (E) cholmod_free_dense(&E, &c);
+      cholmod_finish(&c);
+    }
+    Workspace(const Workspace&) = delete;
+    Workspace& operator=(const Workspace&) = delete;
+  };
+  mutable Workspace work_[2];
 };
 
 // (K - sigma M)^{-1} restricted to the M-orthogonal complement of a block X of M-orthonormal
@@ -723,10 +761,12 @@ struct BlockLanczosResult {
 };
 
 // The `want` largest eigenvalues of C on the M-complement of `locked` (n x l, M-orthonormal; ML = M L).
-// b = start.cols(); the basis holds at most `capacity` vectors; converged when every wanted Ritz pair
-// has ||C x - nu x||_M <= tol * nu.
+// b = start.cols(); the basis holds at most `capacity` vectors; converged when each of the first
+// `converge` (<= want) Ritz pairs has ||C x - nu x||_M <= tol * nu. The others come along: the guard
+// modes, which only need to be near enough for the refinement pass.
 BlockLanczosResult block_lanczos(const CholmodShiftInvert& op, const SpMat& M, const Mat& locked, const Mat& Mlocked,
-                                 Mat start, int want, int capacity, double tol, int max_steps, std::mt19937& rng) {
+                                 Mat start, int want, int converge, int capacity, double tol, int max_steps,
+                                 std::mt19937& rng) {
   const Eigen::Index n = op.rows();
   const int b = int(start.cols());
   capacity = std::max(capacity, want + 2 * b);
@@ -760,7 +800,7 @@ BlockLanczosResult block_lanczos(const CholmodShiftInvert& op, const SpMat& M, c
     const Eigen::VectorXd theta = es.eigenvalues().tail(w).reverse();
     const Mat resid = H.block(known, 0, b, known) * Y;  // C x - nu x = V_new (this) for x = V_a y
     bool ok = w == want;
-    for (int q = 0; q < w && ok; ++q) ok = resid.col(q).norm() <= tol * std::abs(theta(q));
+    for (int q = 0; q < std::min(w, converge) && ok; ++q) ok = resid.col(q).norm() <= tol * std::abs(theta(q));
     if (ok || out.steps >= max_steps) {
       out.converged = ok;
       out.nu = theta;
@@ -985,7 +1025,10 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
     // Block size: the wanted modes with their guards, so that every wanted mode converges with the
     // gap to mode i + b (a factor 3-10 in lambda for beams and plates) and degenerate eigenspaces up
     // to b members are in the start block's span. Basis: the block and `block_steps` more, at least
-    // room for nev kept Ritz vectors plus two blocks (the restart).
+    // room for nev kept Ritz vectors plus two blocks (the restart). Converged when the requested
+    // modes meet the tolerance; the guards then lag by one or two decades (the solid strip of issue
+    // #20: mode 10 at 7e-11 and the guards at 5e-10 to 4e-9 after 7 block steps, where converging
+    // the guards too took an 8th) and the refinement pass that follows improves them further.
     const int b = std::max(1, std::min(s.block_size > 0 ? s.block_size : nev, (n - 1) / 3));
     const int capacity = std::min(n, std::max(b * (s.block_steps + 1), nev + 2 * b));
     Mat start = random_block(n, b, rng);
@@ -999,7 +1042,8 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
       // Budget: 100 block steps (a converging model takes 4-12); then Spectra's path decides and
       // reports (the dominating-shift diagnosis, the restart limit), so the failures read as before.
       const BlockLanczosResult res =
-          block_lanczos(op, M, Mat(), Mat(), start, nev, capacity, s.tolerance, std::min(s.max_iterations, 100), rng);
+          block_lanczos(op, M, Mat(), Mat(), start, nev, s.modes, capacity, s.tolerance,
+                        std::min(s.max_iterations, 100), rng);
       r.iterations = res.steps;
       if (res.converged) {
         r.vectors = res.X;
@@ -1163,7 +1207,7 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
         // steps instead of 6 at 1e-4 (and 9 at 1e-8).
         constexpr double kFirstTolerance = 1e-2;
         const Mat start_check = random_block(n, bc, rng);
-        BlockLanczosResult c = block_lanczos(op, M, X, MX, start_check, want, cap, kFirstTolerance, 100, rng);
+        BlockLanczosResult c = block_lanczos(op, M, X, MX, start_check, want, want, cap, kFirstTolerance, 100, rng);
         if (!c.converged) break;
         {
           const double last = r.eigenvalues(s.modes - 1);
@@ -1172,7 +1216,7 @@ EigenResult solve_lowest_modes(const SpMat& K, const SpMat& M, const EigenSettin
             near = near || s.sigma + 1.0 / c.nu(q) <= last + 10 * kFirstTolerance * std::abs(last - s.sigma);
           if (!near) break;
         }
-        c = block_lanczos(op, M, X, MX, start_check, want, cap, 1e-8, 100, rng);
+        c = block_lanczos(op, M, X, MX, start_check, want, want, cap, 1e-8, 100, rng);
         if (!c.converged) break;
         lam = (s.sigma + 1.0 / c.nu.array()).matrix();
         vec = c.X;
