@@ -255,4 +255,53 @@ TEST(SolidStripModel, MassMatrixDropsItsZerosAndSolvesAsOnTheStiffnessPattern) {
   EXPECT_EQ((a.vectors - b.vectors).cwiseAbs().maxCoeff(), 0.0);
 }
 
+// The eigenvalue is the Rayleigh quotient of the extended-precision residual (modal::finish). In
+// double, x^T K x of this one-element-thick strip carries up to eps |x|^T |K| |x| (the mode's
+// eigenvalue_roundoff, 1.6e-4 of the first eigenvalue here), and another fill-reducing ordering,
+// i.e. another rounding of the factor, moved every eigenvalue by 7 to 40 times this test's bound
+// (the first by 3e-7 and 1e-6 of itself) before the quotient was taken in extended precision. Evaluated in x87
+// extended precision (64-bit significand, 2^-11 of double's rounding), each solve's quotient is
+// within 2^-11 of that level, so two orderings agree within 2 * 2^-11 of it.
+TEST(SolidStripModel, OrderingsAgreeOnEveryEigenvalueWithinTheExtendedPrecisionLevel) {
+  const fem::AssembledSystem sys = fem::assemble(strip_model(ElementType::Hex20, 40, 4, 1));
+  modal::EigenSettings s;
+  s.modes = 8;
+  s.ordering = modal::Ordering::Metis;
+  const modal::EigenResult metis = modal::solve_lowest_modes(sys.K, sys.M, s);
+  for (modal::Ordering o : {modal::Ordering::Amd, modal::Ordering::Nesdis}) {
+    s.ordering = o;
+    const modal::EigenResult other = modal::solve_lowest_modes(sys.K, sys.M, s);
+    for (int k = 0; k < 8; ++k) {
+      const double level = std::ldexp(2.0, -11) * std::max(metis.roundoff_levels(k), other.roundoff_levels(k));
+      EXPECT_LE(std::abs(metis.eigenvalues(k) - other.eigenvalues(k)), level)
+          << "mode " << k + 1 << ": " << metis.eigenvalues(k) << " against " << other.eigenvalues(k)
+          << " (round-off level in double " << metis.roundoff_levels(k) << ")";
+    }
+  }
+}
+
+// A model above modal's split size (20 000 DOFs) has each block of right-hand sides solved as two
+// halves of its columns on two threads. Spectra's Lanczos solves one vector at a time (never split):
+// both converge the Ritz values to 1e-10 of nu = 1/(lambda - sigma) and take the eigenvalue from the
+// extended-precision Rayleigh quotient of their own vectors, so they agree within the level of that
+// quotient's rounding (2^-11 of the double level each, as above; mode 1 here: 1.1e-9 of lambda apart,
+// inside its 1.6e-7); a half solved into the wrong columns, or not at all, breaks the block method's
+// Krylov relation and its result.
+TEST(SolidStripModel, SplitBlockSolvesAgreeWithSingleVectorSolves) {
+  const fem::AssembledSystem sys = fem::assemble(strip_model(ElementType::Hex20, 150, 6, 1));
+  ASSERT_GT(sys.K.rows(), 20000);
+  modal::EigenSettings s;
+  s.modes = 6;
+  s.method = modal::EigenMethod::Block;
+  const modal::EigenResult block = modal::solve_lowest_modes(sys.K, sys.M, s);
+  s.method = modal::EigenMethod::Spectra;
+  const modal::EigenResult single = modal::solve_lowest_modes(sys.K, sys.M, s);
+  ASSERT_EQ(block.eigenvalues.size(), 6);
+  for (int k = 0; k < 6; ++k) {
+    const double level = std::ldexp(2.0, -11) * std::max(block.roundoff_levels(k), single.roundoff_levels(k));
+    EXPECT_LE(std::abs(block.eigenvalues(k) - single.eigenvalues(k)), level) << "mode " << k + 1;
+    EXPECT_LE(block.residuals(k), 1e-6) << "mode " << k + 1;
+  }
+}
+
 }  // namespace
