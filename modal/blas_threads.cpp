@@ -2,6 +2,8 @@
 
 #include <dlfcn.h>
 
+#include <mutex>
+
 namespace halewing::modal {
 
 void set_blas_threads(int threads) {
@@ -15,12 +17,25 @@ int blas_threads() {
   return 0;
 }
 
-ScopedBlasThreads::ScopedBlasThreads(int threads) : before_(blas_threads()) {
-  if (before_ > 0 && before_ != threads) set_blas_threads(threads);
+// Scopes alive at once (nested, or in the sweep's concurrent solves) share one saved count: the
+// first to open saves it, the last to close restores it. Each scope saving and restoring on its own
+// could interleave (A saves 8 and sets 1, B saves 1, A restores 8, B restores 1) and leave the rest
+// of a sweep on one BLAS thread.
+namespace {
+std::mutex scope_mutex;
+int open_scopes = 0;
+int saved_threads = 0;
+}  // namespace
+
+ScopedBlasThreads::ScopedBlasThreads(int threads) {
+  const std::lock_guard<std::mutex> lock(scope_mutex);
+  if (open_scopes++ == 0) saved_threads = blas_threads();
+  if (saved_threads > 0 && blas_threads() != threads) set_blas_threads(threads);
 }
 
 ScopedBlasThreads::~ScopedBlasThreads() {
-  if (before_ > 0 && blas_threads() != before_) set_blas_threads(before_);
+  const std::lock_guard<std::mutex> lock(scope_mutex);
+  if (--open_scopes == 0 && saved_threads > 0 && blas_threads() != saved_threads) set_blas_threads(saved_threads);
 }
 
 std::string blas_library() {

@@ -13,7 +13,8 @@ void set_blas_threads(int threads);
 // OpenBLAS's thread count now; 0 when the BLAS in use is not OpenBLAS.
 int blas_threads();
 
-// Sets the BLAS thread count for the scope and restores the one found (nothing without OpenBLAS).
+// Sets the BLAS thread count for the scope and restores the one found when the last scope open at
+// the time closes (nothing without OpenBLAS).
 // Process-wide: for a serial stretch whose BLAS calls are small. The harmonic-balance continuation
 // factorizes its ~466 x 466 systems by dgetrf: OpenBLAS's second thread gains nothing at that size,
 // and its spin-waiting between calls took the core from the OpenMP samples that follow (the
@@ -24,9 +25,6 @@ class ScopedBlasThreads {
   ~ScopedBlasThreads();
   ScopedBlasThreads(const ScopedBlasThreads&) = delete;
   ScopedBlasThreads& operator=(const ScopedBlasThreads&) = delete;
-
- private:
-  int before_ = 0;
 };
 
 // The file of the library whose dgemm_ the process's global symbol lookup finds: the one CHOLMOD's

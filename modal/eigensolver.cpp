@@ -7,6 +7,7 @@
 #include <Spectra/SymGEigsShiftSolver.h>
 #include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -426,7 +427,7 @@ class CholmodShiftInvert {
       for (Eigen::Index i = 0; i < n; ++i) permuted_[size_t(c * n + i)] = x[size_t(c * n + perm_[size_t(i)])];
     const int parts = k >= 2 && n >= kSplitSolveRows ? 2 : 1;
     const int cut[3] = {0, parts == 2 ? (k + 1) / 2 : k, k};
-    bool failed = false;
+    std::atomic<bool> failed{false};
     auto solve_part = [&](int part) {
       const int c0 = cut[part], c1 = parts == 2 ? cut[part + 1] : k;
       cholmod_dense B{};

@@ -2,6 +2,8 @@
 // harmonic-balance continuation; and the scoped BLAS thread count around it.
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include <Eigen/Dense>
 #include <random>
 
@@ -49,4 +51,23 @@ TEST(DenseLU, ScopedBlasThreadsRestoresTheCount) {
     EXPECT_EQ(modal::blas_threads(), 1);
   }
   EXPECT_EQ(modal::blas_threads(), before);
+}
+
+// Two scopes that close in the order they opened (the sweep's concurrent solves, each splitting its
+// block solves): the count found before the first comes back when the last closes, not the 1 the
+// second scope found on opening.
+TEST(DenseLU, OverlappingBlasScopesRestoreTheCountFoundFirst) {
+  const int before = modal::blas_threads();
+  if (before == 0) GTEST_SKIP() << "the BLAS in use is not OpenBLAS";
+  modal::set_blas_threads(2);
+  {
+    auto a = std::make_unique<modal::ScopedBlasThreads>(1);
+    auto b = std::make_unique<modal::ScopedBlasThreads>(1);
+    EXPECT_EQ(modal::blas_threads(), 1);
+    a.reset();
+    EXPECT_EQ(modal::blas_threads(), 1) << "a scope is still open";
+    b.reset();
+  }
+  EXPECT_EQ(modal::blas_threads(), 2);
+  modal::set_blas_threads(before);
 }
