@@ -5,8 +5,8 @@
 // Transparent huge pages for the large arrays of a solve (K and M, the factor, the Krylov basis).
 // Linux kernels configured with transparent_hugepage = madvise (Debian's default) back memory with
 // 2 MB pages only where a program asks; otherwise a 291 600-DOF solid model touches its ~2 GB in
-// 4 kB pages: 490 000 page faults, 1.3 s of the assembly alone on the 2-core benchmark machine of
-// issue #20 (docs/performance.md). The advice must come before the first write: glibc returns
+// 4 kB pages: 490 000 page faults, and the assembly alone took 2.05 s instead of 0.9-1.1 s on the
+// 2-core benchmark machine of issue #20 (docs/performance.md). The advice must come before the first write: glibc returns
 // blocks this large fresh from mmap, untouched.
 namespace halewing::fem {
 

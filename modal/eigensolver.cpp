@@ -99,6 +99,24 @@ void use_huge_pages_in_cholmod() {
   });
 }
 
+// CHOLMOD's view (no copy) of a symmetric n x n matrix stored as its lower triangle, CSC with sorted
+// rows: the pattern only when x is null.
+cholmod_sparse lower_triangle_view(Eigen::Index n, const int* p, const int* i, const double* x = nullptr) {
+  cholmod_sparse S{};
+  S.nrow = S.ncol = size_t(n);
+  S.nzmax = size_t(p[n]);
+  S.p = const_cast<int*>(p);
+  S.i = const_cast<int*>(i);
+  S.x = const_cast<double*>(x);
+  S.stype = -1;
+  S.itype = CHOLMOD_INT;
+  S.xtype = x ? CHOLMOD_REAL : CHOLMOD_PATTERN;
+  S.dtype = CHOLMOD_DOUBLE;
+  S.sorted = 1;
+  S.packed = 1;
+  return S;
+}
+
 // METIS nested dissection of a symmetric pattern (lower triangle, CSC, sorted rows) through its
 // supervariables: runs of consecutive columns with one and the same pattern of the full symmetric
 // matrix, as the 3 (solid) or 6 (shell) DOFs of a mesh node have. METIS then orders a graph of a
@@ -109,8 +127,9 @@ void use_huge_pages_in_cholmod() {
 // columns each) or METIS fails: the caller then orders the DOF graph itself.
 std::vector<int> metis_on_supervariables(const int* ap, const int* ai, Eigen::Index n, cholmod_common* c) {
   // A hash of each column's full pattern (its lower part and the row of the upper part), summed
-  // over the row indices, with the column count; equal hashes of consecutive columns are compared
-  // entry by entry before they are merged, so a hash collision only costs a comparison.
+  // over the row indices, with the column count. Merging needs equal hashes and lower parts that
+  // agree entry by entry; the upper parts rest on the hash, and a collision there would only merge
+  // two columns of different patterns: a coarser graph for METIS, still a valid permutation.
   auto mix = [](std::uint64_t x) {
     x += 0x9e3779b97f4a7c15ULL;
     x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
@@ -161,17 +180,7 @@ std::vector<int> metis_on_supervariables(const int* ap, const int* ai, Eigen::In
     }
     gp[size_t(g) + 1] = int(gi.size());
   }
-  cholmod_sparse G{};
-  G.nrow = G.ncol = size_t(ng);
-  G.nzmax = gi.size();
-  G.p = gp.data();
-  G.i = gi.data();
-  G.stype = -1;
-  G.itype = CHOLMOD_INT;
-  G.xtype = CHOLMOD_PATTERN;
-  G.dtype = CHOLMOD_DOUBLE;
-  G.sorted = 1;
-  G.packed = 1;
+  cholmod_sparse G = lower_triangle_view(ng, gp.data(), gi.data());
   std::vector<int> gperm(static_cast<size_t>(ng));
   if (!cholmod_metis(&G, nullptr, 0, 0, gperm.data(), c)) return {};
   std::vector<int> perm;
@@ -232,6 +241,7 @@ class CholmodShiftInvert {
   // equals the one of A with p to the last bit (the same matrix, entry by entry).
   void set_shift(double sigma) {
     if (L_ && sigma == factored_sigma_) return;  // factorized for this shift already
+    factored_sigma_ = std::numeric_limits<double>::quiet_NaN();  // until the factorization below succeeds
     const auto t0 = Clock::now();
     if (!K_.isCompressed() || !M_.isCompressed()) throw SolverError("internal: uncompressed sparse matrices");
     const Eigen::Index n = K_.rows(), nnz = K_.nonZeros();
@@ -275,25 +285,8 @@ class CholmodShiftInvert {
         }
       }
     }
-    // The analysis of A with p, which becomes P's (below).
-    struct FreeFactor {
-      cholmod_common* c;
-      void operator()(cholmod_factor* f) const { cholmod_free_factor(&f, c); }
-    };
-    std::unique_ptr<cholmod_factor, FreeFactor> symbolic(nullptr, FreeFactor{&c_});
-    double symbolic_lnz = 0, symbolic_fl = 0;
-    if (!L_) {  // the fill-reducing permutation, from A's pattern
-      cholmod_sparse S{};
-      S.nrow = S.ncol = size_t(n);
-      S.nzmax = size_t(anz);
-      S.p = const_cast<int*>(ap);
-      S.i = const_cast<int*>(ai);
-      S.stype = -1;
-      S.itype = CHOLMOD_INT;
-      S.xtype = CHOLMOD_PATTERN;
-      S.dtype = CHOLMOD_DOUBLE;
-      S.sorted = 1;
-      S.packed = 1;
+    if (!L_) {  // the fill-reducing permutation and the symbolic factor, from A's pattern
+      cholmod_sparse S = lower_triangle_view(n, ap, ai);
       cholmod_factor* L0 = nullptr;
       if (ordering_ == Ordering::Metis) {
         // METIS on the graph of the supervariables (the DOFs of a node), expanded, then CHOLMOD's
@@ -310,11 +303,33 @@ class CholmodShiftInvert {
       }
       if (!L0) L0 = cholmod_analyze(&S, &c_);
       if (!L0) throw SolverError("CHOLMOD analysis failed (out of memory?)");
-      const int* perm = static_cast<const int*>(L0->Perm);
+      L_ = L0;
+      lnz = c_.lnz;
+      fl = c_.fl;
+      const int* perm = static_cast<const int*>(L_->Perm);
       perm_.assign(perm, perm + n);
-      symbolic.reset(L0);
-      symbolic_lnz = c_.lnz;
-      symbolic_fl = c_.fl;
+      // A's analysis with p is P's in its natural order: P is A(p, p) and its elimination tree is
+      // postordered already, so etree, column counts and supernodes are the same (checked entry by
+      // entry against cholmod_analyze of P with the natural ordering: supernodes, their row
+      // patterns and every column count equal, on the solid strip and the shell strip). Only the
+      // factor's permutation changes, to the identity, which cholmod_factorize then takes as it is.
+      int* identity = static_cast<int*>(L_->Perm);
+      std::iota(identity, identity + n, 0);
+      if (L_->IPerm) std::iota(static_cast<int*>(L_->IPerm), static_cast<int*>(L_->IPerm) + n, 0);
+      L_->ordering = CHOLMOD_NATURAL;
+      if (reuse_) {
+        SymbolicReuse::Impl& k = reuse_->impl();
+        std::lock_guard<std::mutex> lock(k.mutex);
+        ++k.analyses;
+        if (k.L) cholmod_free_factor(&k.L, &k.c);
+        k.L = cholmod_copy_factor(L_, &k.c);
+        k.p.assign(ap, ap + n + 1);
+        k.i.assign(ai, ai + anz);
+        k.perm = perm_;
+        k.ordering = ordering_;
+        k.lnz = lnz;
+        k.fl = fl;
+      }
     }
     // P = A(p, p), lower triangle: A(r, c) goes to P(max(r', c'), min(r', c')) with r' = pinv[r].
     std::vector<int> Pp(static_cast<size_t>(n) + 1, 0);
@@ -360,45 +375,7 @@ class CholmodShiftInvert {
       }
     }
     SpMat().swap(general);
-    cholmod_sparse P{};
-    P.nrow = P.ncol = size_t(n);
-    P.nzmax = size_t(anz);
-    P.p = Pp.data();
-    P.i = Pi.get();
-    P.x = Px.get();
-    P.stype = -1;  // lower triangle
-    P.itype = CHOLMOD_INT;
-    P.xtype = CHOLMOD_REAL;
-    P.dtype = CHOLMOD_DOUBLE;
-    P.sorted = 1;
-    P.packed = 1;
-    if (!L_) {
-      // A's analysis with p is P's in its natural order: P is A(p, p) and its elimination tree is
-      // postordered already, so etree, column counts and supernodes are the same (checked entry by
-      // entry against cholmod_analyze of P with the natural ordering: supernodes, their row
-      // patterns and every column count equal, on the solid strip and the shell strip). Only the
-      // factor's permutation changes, to the identity, which cholmod_factorize then takes as it is.
-      L_ = symbolic.release();
-      int* identity = static_cast<int*>(L_->Perm);
-      std::iota(identity, identity + n, 0);
-      if (L_->IPerm) std::iota(static_cast<int*>(L_->IPerm), static_cast<int*>(L_->IPerm) + n, 0);
-      L_->ordering = CHOLMOD_NATURAL;
-      lnz = symbolic_lnz;
-      fl = symbolic_fl;
-      if (reuse_) {
-        SymbolicReuse::Impl& k = reuse_->impl();
-        std::lock_guard<std::mutex> lock(k.mutex);
-        ++k.analyses;
-        if (k.L) cholmod_free_factor(&k.L, &k.c);
-        k.L = cholmod_copy_factor(L_, &k.c);
-        k.p.assign(ap, ap + n + 1);
-        k.i.assign(ai, ai + anz);
-        k.perm = perm_;
-        k.ordering = ordering_;
-        k.lnz = lnz;
-        k.fl = fl;
-      }
-    }
+    cholmod_sparse P = lower_triangle_view(n, Pp.data(), Pi.get(), Px.get());
     const double t_analyze = seconds_since(t0);
     const int ok = cholmod_factorize(&P, L_, &c_);
     if (!ok || c_.status == CHOLMOD_NOT_POSDEF || c_.status < 0)
@@ -429,7 +406,7 @@ class CholmodShiftInvert {
     const int cut[3] = {0, parts == 2 ? (k + 1) / 2 : k, k};
     std::atomic<bool> failed{false};
     auto solve_part = [&](int part) {
-      const int c0 = cut[part], c1 = parts == 2 ? cut[part + 1] : k;
+      const int c0 = cut[part], c1 = cut[part + 1];
       cholmod_dense B{};
       B.nrow = size_t(n);
       B.ncol = size_t(c1 - c0);

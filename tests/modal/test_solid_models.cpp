@@ -300,7 +300,9 @@ TEST(SolidStripModel, SplitBlockSolvesAgreeWithSingleVectorSolves) {
   for (int k = 0; k < 6; ++k) {
     const double level = std::ldexp(2.0, -11) * std::max(block.roundoff_levels(k), single.roundoff_levels(k));
     EXPECT_LE(std::abs(block.eigenvalues(k) - single.eigenvalues(k)), level) << "mode " << k + 1;
-    EXPECT_LE(block.residuals(k), 1e-6) << "mode " << k + 1;
+    // The solver's own acceptance limit: one-element-thick hex20 strips sit at a residual floor of
+    // 1.5e-6 to 1.1e-5 (modal/eigensolver.cpp), a wrong pair at 0.05 and more.
+    EXPECT_LE(block.residuals(k), 1e-4) << "mode " << k + 1;
   }
 }
 
